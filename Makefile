@@ -1,0 +1,49 @@
+# sweep — self-documenting Makefile: `make help`.
+PY      ?= python3
+VENV    := .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+RUNS    ?= runs
+FIGS    ?= figures
+
+.DEFAULT_GOAL := help
+.PHONY: help install test test-full lint format demo figures bench clean
+
+help: ## list the targets
+	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk 'BEGIN{FS=":.*?## "}{printf "  %-10s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q torch==2.13.0
+	$(BIN)/pip install -q -e ".[dev]"
+	@touch $(STAMP)
+
+install: $(STAMP) ## create .venv: torch==2.13.0 (CPU) first, then the project with [dev]
+
+test: $(STAMP) ## fast test tier (CI runs exactly this)
+	$(BIN)/pytest -n 2 -q
+
+test-full: $(STAMP) ## every test, slow validation runs included
+	$(BIN)/pytest -n 2 -q -m "slow or not slow"
+
+lint: $(STAMP) ## ruff lint and format check
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: $(STAMP) ## ruff format and autofix
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
+
+demo: $(STAMP) ## small Wagner sweep + baselines + final evaluations + figures (≈ minutes)
+	$(BIN)/python -m sweep.demo --runs $(RUNS)/demo --figures $(FIGS)/demo
+
+figures: $(STAMP) ## every figure and table of the paper whose runs exist
+	$(BIN)/python -m analysis --runs $(RUNS) --out $(FIGS)
+
+bench: $(STAMP) ## benchmarks (print steps/s and ms per step)
+	$(BIN)/python bench/bench_wagner.py
+	$(BIN)/python bench/bench_solver.py
+
+clean: ## remove caches (keeps .venv and runs)
+	rm -rf .pytest_cache .ruff_cache $$(find . -name __pycache__ -not -path './.venv/*')

@@ -1,0 +1,1 @@
+"""analysis: run folders → tidy DataFrames → aggregates → figures and tables. Never imports sweep."""
