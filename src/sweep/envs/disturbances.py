@@ -1,0 +1,120 @@
+"""Vertical-acceleration disturbances ḧ_k of the classical environment (SPEC §2).
+
+Each disturbance draws a whole episode's piecewise-constant sequence ḧ_0 … ḧ_{n−1} from
+a ``numpy.random.Generator`` (the env's seeded ``np_random``), so one seed fixes one
+sequence. Units: ḧ in U²/c; scale s_ḧ = 0.01.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sweep.validation import check_choice
+
+HDDOT_SCALE = 0.01  # the paper's s_ḧ
+SMOOTH_AMPLITUDES = ("n", "n+1")  # paper text: D_n/n; authors' code: D_n/(n+1)
+
+
+@dataclass(frozen=True)
+class NoDisturbance:
+    """ḧ ≡ 0 (tests, step responses)."""
+
+    n_steps: int = 200
+    tau: float = 0.1
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        return np.zeros(self.n_steps)
+
+
+@dataclass(frozen=True)
+class SmoothDisturbance:
+    """Fourier sine series s_k = Σ_{n=5}^{50} (D_n/n) sin(π n t_k / T), D_n ~ N(0, 1).
+
+    T = n_steps·τ/10 (= 20 for the paper: mode n has n/2 cycles per episode), rescaled so
+    that max_k |s_k| = scale. ``amplitude="n+1"`` divides by n + 1 (authors' code).
+    """
+
+    n_steps: int = 200
+    tau: float = 0.1
+    scale: float = HDDOT_SCALE
+    modes: tuple[int, int] = (5, 50)
+    amplitude: str = "n"
+
+    def __post_init__(self) -> None:
+        check_choice("smooth amplitude", self.amplitude, SMOOTH_AMPLITUDES)
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        n = np.arange(self.modes[0], self.modes[1] + 1)
+        coeff = rng.standard_normal(n.size) / (n if self.amplitude == "n" else n + 1)
+        t = np.arange(self.n_steps) * self.tau
+        period = self.n_steps * self.tau
+        s = np.sin(np.pi * np.outer(t, n) / period) @ coeff
+        return s * (self.scale / np.max(np.abs(s)))
+
+
+@dataclass(frozen=True)
+class ImpulsiveDisturbance:
+    """Random steps and impulses of ḣ, built as a trajectory g of ḣ on n_steps + 1 instants.
+
+    N ~ U{0 … max_events} events start at sorted draws from U{0 … n_steps − 1}. Event i at
+    index s, ending at the next event's index e (or n_steps), draws v ~ U[−h − g, h − g]
+    with g the ḣ level it starts from (h = max_hdot = 0.01). With probability ½ it is a
+    *step in ḣ* (g += clip(v, ±a_max τ) from s + 1 on: a one-step impulse of ḧ), else a
+    *ramp in ḣ* (g += clip(v/(e − s), ±a_max τ) per step from s + 1 to e, then held: a step
+    of ḧ until e). ḧ_k = (g_{k+1} − g_k)/τ, so |ḧ| ≤ a_max = 0.7 s_ḧ and |ḣ| ≤ h.
+    """
+
+    n_steps: int = 200
+    tau: float = 0.1
+    max_events: int = 20
+    max_hdot: float = 0.01
+    max_hddot: float = 0.7 * HDDOT_SCALE
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        n = self.n_steps
+        g = np.zeros(n + 1)
+        n_events = int(rng.integers(0, self.max_events + 1))
+        starts = np.sort(rng.integers(0, n, size=n_events))
+        dmax = self.max_hddot * self.tau
+        for i, s in enumerate(starts):
+            e = int(starts[i + 1]) if i + 1 < n_events else n
+            level = g[s + 1]  # = g[s] unless an earlier event starts at the same index
+            v = rng.uniform(-self.max_hdot - level, self.max_hdot - level)
+            if rng.random() < 0.5:
+                g[s + 1 :] += np.clip(v, -dmax, dmax)
+            elif e > s:
+                r = np.clip(v / (e - s), -dmax, dmax)
+                g[s + 1 : e + 1] += r * np.arange(1, e - s + 1)
+                g[e + 1 :] += r * (e - s)
+        return np.diff(g) / self.tau
+
+
+@dataclass(frozen=True)
+class MixedDisturbance:
+    """Per episode, smooth or impulsive with probability ½ each."""
+
+    smooth: SmoothDisturbance
+    impulsive: ImpulsiveDisturbance
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        return (self.smooth if rng.random() < 0.5 else self.impulsive).sample(rng)
+
+
+WAGNER_DISTURBANCES = ("smooth", "impulsive", "mixed", "none")
+
+
+def make_disturbance(
+    name: str, n_steps: int = 200, tau: float = 0.1, smooth_amplitude: str = "n"
+) -> NoDisturbance | SmoothDisturbance | ImpulsiveDisturbance | MixedDisturbance:
+    """Build a classical-env disturbance by name (one of ``WAGNER_DISTURBANCES``)."""
+    check_choice("disturbance for env=wagner", name, WAGNER_DISTURBANCES)
+    smooth = SmoothDisturbance(n_steps, tau, amplitude=smooth_amplitude)
+    impulsive = ImpulsiveDisturbance(n_steps, tau)
+    return {
+        "none": NoDisturbance(n_steps, tau),
+        "smooth": smooth,
+        "impulsive": impulsive,
+        "mixed": MixedDisturbance(smooth, impulsive),
+    }[name]

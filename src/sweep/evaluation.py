@@ -1,0 +1,150 @@
+"""Run N episodes of any controller on any env spec at fixed episode seeds.
+
+An *env spec* is a plain dict: ``env`` ("wagner" | "viscous"), ``memory`` and the env's
+own keyword arguments (for Wagner, those of :class:`~sweep.envs.wagner.WagnerEnvParams`).
+Episode ``seed`` means ``env.reset(seed=seed)``: the disturbance is drawn from the env's
+generator seeded with it, so batched and sequential evaluation see the same episodes.
+
+Per-episode record (SPEC §5): seed, return, length, cl_l1 = τΣ|c_L,k|,
+alpha_ddot_l1 = τΣ|α̈_k|, mean_abs_cl, terminated (and for the viscous env power_mean,
+the mean power coefficient C̄_P). Time series (on request): t, h_ddot, alpha_ddot, alpha,
+alpha_dot, c_L per step (the viscous env adds its own keys).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+
+from sweep.controllers.base import Controller, lift_index
+from sweep.envs import make_env
+from sweep.envs.memory import push
+from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP, check_action
+
+RECORD_KEYS = ("seed", "return", "length", "cl_l1", "alpha_ddot_l1", "mean_abs_cl", "terminated")
+SERIES_KEYS = ("t", "h_ddot", "alpha_ddot", "alpha", "alpha_dot", "c_L")
+
+
+def split_spec(spec: dict[str, Any]) -> tuple[str, int, dict[str, Any]]:
+    kw = dict(spec)
+    return kw.pop("env", "wagner"), int(kw.pop("memory", 1)), kw
+
+
+def spec_lift_index(spec: dict[str, Any]) -> int:
+    """Where the newest lift observation sits in this spec's (stacked) observation."""
+    env = make_env(**spec)
+    frame = env.unwrapped.observation_space.shape[0]
+    return lift_index(frame, split_spec(spec)[1])
+
+
+def evaluate(
+    controller: Controller,
+    spec: dict[str, Any],
+    seeds: Iterable[int],
+    terminate_on_lift: bool = False,
+    series: int = 0,
+    batched: bool | None = None,
+) -> tuple[list[dict[str, Any]], list[dict[str, np.ndarray]]]:
+    """Records of each episode and the time series of the first ``series`` episodes.
+
+    ``batched=None`` batches the Wagner env (all episodes in one array) and runs other envs
+    sequentially; ``batched=False`` forces gymnasium rollouts (the reference path).
+    """
+    seeds = [int(s) for s in seeds]
+    name = split_spec(spec)[0]
+    if batched is None:
+        batched = name == "wagner"
+    if batched:
+        if name != "wagner":
+            raise ValueError(f"batched evaluation exists for env='wagner' only, not {name!r}")
+        return evaluate_batched(controller, spec, seeds, terminate_on_lift, series)
+    return evaluate_sequential(controller, spec, seeds, terminate_on_lift, series)
+
+
+def evaluate_sequential(controller, spec, seeds, terminate_on_lift=False, series=0):
+    """Plain gymnasium rollouts, one episode at a time."""
+    env = make_env(**spec, terminate_on_lift=terminate_on_lift)
+    tau = env.unwrapped.params.tau
+    records, all_series = [], []
+    for i, seed in enumerate(seeds):
+        controller.reset(1)
+        obs, _ = env.reset(seed=seed)
+        ret, length, infos, terminated = 0.0, 0, [], False
+        while True:
+            action, _ = controller.predict(obs, deterministic=True)
+            obs, r, terminated, truncated, info = env.step(action)
+            ret += r
+            length += 1
+            infos.append(info)
+            if terminated or truncated:
+                break
+        cols = {k: np.array([inf[k] for inf in infos]) for k in infos[0]}
+        records.append(_record(seed, ret, length, terminated, cols, tau))
+        if i < series:
+            all_series.append(cols)
+    return records, all_series
+
+
+def _record(seed, ret, length, terminated, cols, tau) -> dict[str, Any]:
+    rec = {
+        "seed": seed,
+        "return": float(ret),
+        "length": int(length),
+        "cl_l1": float(tau * np.abs(cols["c_L"]).sum()),
+        "alpha_ddot_l1": float(tau * np.abs(cols["alpha_ddot"]).sum()),
+        "mean_abs_cl": float(np.abs(cols["c_L"]).mean()),
+        "terminated": bool(terminated),
+    }
+    if "power" in cols:
+        rec["power_mean"] = float(np.mean(cols["power"]))
+    return rec
+
+
+def evaluate_batched(controller, spec, seeds, terminate_on_lift=False, series=0):
+    """All Wagner episodes as one batch through the same core as :class:`WagnerEnv`."""
+    name, memory, kw = split_spec(spec)
+    if name != "wagner":
+        raise ValueError(f"batched evaluation exists for env='wagner' only, not {name!r}")
+    seeds = [int(s) for s in seeds]
+    params = WagnerEnvParams(**{**kw, "terminate_on_lift": terminate_on_lift})
+    core = WagnerPOMDP(params)
+    n, b = params.n_steps, len(seeds)
+    h = np.stack([core.disturbance.sample(seeding.np_random(s)[0]) for s in seeds])
+    frame = core.obs_size
+    stack = np.zeros((b, frame * memory), dtype=np.float32)
+    push(stack, core.reset(h).astype(np.float32))
+    controller.reset(b)
+    alive = np.ones(b, dtype=bool)
+    ret, length = np.zeros(b), np.zeros(b, dtype=int)
+    terminated = np.zeros(b, dtype=bool)
+    cols = {k: np.full((b, n), np.nan) for k in SERIES_KEYS}
+    for k in range(n):
+        action, _ = controller.predict(stack, deterministic=True)
+        a = check_action(action, b)
+        obs, cl, reward, violation, before = core.step(a)
+        push(stack, obs.astype(np.float32))
+        live = np.flatnonzero(alive)
+        ret[live] += reward[live]
+        length[live] += 1
+        cols["t"][live, k] = k * params.tau
+        cols["c_L"][live, k] = cl[live]
+        cols["alpha"][live, k] = before[live, 4]
+        cols["alpha_dot"][live, k] = before[live, 1]
+        cols["alpha_ddot"][live, k] = before[live, 7]
+        cols["h_ddot"][live, k] = before[live, 6]
+        if terminate_on_lift:
+            ended = alive & violation
+            terminated |= ended
+            alive &= ~ended
+            if not alive.any():
+                break
+    records, all_series = [], []
+    for i, seed in enumerate(seeds):
+        ep = {key: v[i, : length[i]] for key, v in cols.items()}
+        records.append(_record(seed, ret[i], length[i], terminated[i], ep, params.tau))
+        if i < series:
+            all_series.append(ep)
+    return records, all_series
