@@ -12,7 +12,8 @@ angle of attack α and the heave rate ḣ appended so they can be observed::
 
     c_L = 2π D̂ α_eff + (π c / 2U) α̇ + Ĉ x̂ − (π c / 2U²) ḧ − (π c d / 2U²) α̈
 
-with Â = [[−0.691, −0.0546], [1, 0]], B̂ = [1, 0]ᵀ, Ĉ = [0.2161, 0.0273], D̂ = 0.5.
+with Â = [[−0.691, −0.0546], [1, 0]], B̂ = [1, 0]ᵀ, Ĉ = [0.216015, 0.0273] (the paper
+rounds Ĉ₁ to 0.2161), D̂ = 0.5.
 Nondimensional units U = c = ρ = 1; d is the pivot's distance behind the midchord.
 
 The inputs are piecewise constant over a step τ, so the exact zero-order-hold
@@ -30,11 +31,17 @@ from scipy.linalg import expm
 
 from sweep.validation import check_choice
 
-# Jones' (1938) realization of Wagner's function, controllable canonical form.
-JONES_A = np.array([[-0.691, -0.0546], [1.0, 0.0]])
+# Jones' (1938) approximation Φ(t) = 1 − A₁e^(−b₁t) − A₂e^(−b₂t) and its controllable
+# canonical realization of Θ(s) = sΦ̂(s) = (0.5s² + n₁s + b₁b₂)/(s² + (b₁ + b₂)s + b₁b₂).
+JONES_A1, JONES_B1, JONES_A2, JONES_B2 = 0.165, 0.091, 0.335, 0.6
+_N1 = JONES_B1 + JONES_B2 - JONES_A1 * JONES_B2 - JONES_A2 * JONES_B1  # 0.561515
+JONES_A = np.array([[-(JONES_B1 + JONES_B2), -JONES_B1 * JONES_B2], [1.0, 0.0]])
 JONES_B = np.array([1.0, 0.0])
-JONES_C = np.array([0.2161, 0.0273])
-JONES_D = 0.5
+JONES_D = 0.5  # = 1 − A₁ − A₂ (Φ(0))
+# Ĉ = numerator − D̂·denominator. The paper prints [0.2161, 0.0273], from Jones' rounded
+# numerator (0.2808 per semichord, ×2); that Ĉ₁ puts the step response 1e−4 off Φ(t).
+JONES_C = np.array([_N1 - JONES_D * (JONES_B1 + JONES_B2), JONES_B1 * JONES_B2 * (1 - JONES_D)])
+JONES_C_PAPER = np.array([0.2161, 0.0273])
 
 STATE_NAMES = ("alpha_eff", "alpha_dot", "wake_1", "wake_2", "alpha", "h_dot")
 INPUT_NAMES = ("h_ddot", "alpha_ddot")
@@ -47,7 +54,7 @@ PRESSURE_FACTORS = ("paper", "authors_code")
 def jones_step_response(t: np.ndarray) -> np.ndarray:
     """Jones' approximation of Wagner's function, Φ(t) = 1 − 0.165e^(−0.091t) − 0.335e^(−0.6t)."""
     t = np.asarray(t, dtype=float)
-    return 1.0 - 0.165 * np.exp(-0.091 * t) - 0.335 * np.exp(-0.6 * t)
+    return 1.0 - JONES_A1 * np.exp(-JONES_B1 * t) - JONES_A2 * np.exp(-JONES_B2 * t)
 
 
 def zoh(a: np.ndarray, b: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:

@@ -16,7 +16,7 @@ BASELINES = ("none", "lqg", "lqg_designed", "proportional")
 
 
 def make_controller(name: str, lift_index: int = 2, gain: float = 0.5, **kwargs) -> Controller:
-    """A baseline by name: ``none``, ``lqg`` (the paper's K(z)), ``lqg_designed``, ``proportional``."""
+    """A baseline by name: none, lqg (the paper's K(z)), lqg_designed, proportional."""
     check_choice("baseline controller", name, BASELINES)
     if name == "none":
         return NoControl(lift_index)

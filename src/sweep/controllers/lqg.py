@@ -16,6 +16,7 @@ import numpy as np
 from scipy import linalg, signal
 
 from sweep.aero.wagner import I_ADOT, I_AEFF, I_W1, I_W2, WagnerModel
+from sweep.batch import rows_times
 from sweep.controllers.base import LiftFeedback
 
 PAPER_GAIN = 1.1836
@@ -69,8 +70,8 @@ class LinearController(LiftFeedback):
             raise ValueError(
                 f"controller was reset for {self.xi.shape[0]} episodes, got {y.shape[0]}"
             )
-        u = self.xi @ s.c + s.d * y
-        self.xi = self.xi @ self._at + np.outer(y, s.b)
+        u = rows_times(self.xi, s.c[:, None])[:, 0] + s.d * y
+        self.xi = rows_times(self.xi, self._at) + np.outer(y, s.b)
         return -u
 
 

@@ -29,6 +29,21 @@ class NoDisturbance:
 
 
 @dataclass(frozen=True)
+class ImpulseDisturbance:
+    """One deterministic impulse: ḧ_k = amplitude at k = index, else 0 (impulse responses)."""
+
+    n_steps: int = 200
+    tau: float = 0.1
+    index: int = 10
+    amplitude: float = 0.7 * HDDOT_SCALE
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        h = np.zeros(self.n_steps)
+        h[self.index] = self.amplitude
+        return h
+
+
+@dataclass(frozen=True)
 class SmoothDisturbance:
     """Fourier sine series s_k = Σ_{n=5}^{50} (D_n/n) sin(π n t_k / T), D_n ~ N(0, 1).
 
@@ -60,10 +75,12 @@ class ImpulsiveDisturbance:
 
     N ~ U{0 … max_events} events start at sorted draws from U{0 … n_steps − 1}. Event i at
     index s, ending at the next event's index e (or n_steps), draws v ~ U[−h − g, h − g]
-    with g the ḣ level it starts from (h = max_hdot = 0.01). With probability ½ it is a
+    with g = g_s (h = max_hdot = 0.01). With probability ½ it is a
     *step in ḣ* (g += clip(v, ±a_max τ) from s + 1 on: a one-step impulse of ḧ), else a
     *ramp in ḣ* (g += clip(v/(e − s), ±a_max τ) per step from s + 1 to e, then held: a step
-    of ḧ until e). ḧ_k = (g_{k+1} − g_k)/τ, so |ḧ| ≤ a_max = 0.7 s_ḧ and |ḣ| ≤ h.
+    of ḧ until e). An event followed by another at the same index has zero duration and is
+    replaced by it (duplicates are allowed in the draw). ḧ_k = (g_{k+1} − g_k)/τ, so
+    |ḧ| ≤ a_max = 0.7 s_ḧ and |ḣ| ≤ h.
     """
 
     n_steps: int = 200
@@ -80,11 +97,13 @@ class ImpulsiveDisturbance:
         dmax = self.max_hddot * self.tau
         for i, s in enumerate(starts):
             e = int(starts[i + 1]) if i + 1 < n_events else n
-            level = g[s + 1]  # = g[s] unless an earlier event starts at the same index
-            v = rng.uniform(-self.max_hdot - level, self.max_hdot - level)
-            if rng.random() < 0.5:
+            v = rng.uniform(-self.max_hdot - g[s], self.max_hdot - g[s])
+            step = rng.random() < 0.5
+            if e == s:  # a later event starts at the same index and replaces this one
+                continue
+            if step:
                 g[s + 1 :] += np.clip(v, -dmax, dmax)
-            elif e > s:
+            else:
                 r = np.clip(v / (e - s), -dmax, dmax)
                 g[s + 1 : e + 1] += r * np.arange(1, e - s + 1)
                 g[e + 1 :] += r * (e - s)
@@ -102,18 +121,21 @@ class MixedDisturbance:
         return (self.smooth if rng.random() < 0.5 else self.impulsive).sample(rng)
 
 
-WAGNER_DISTURBANCES = ("smooth", "impulsive", "mixed", "none")
+WAGNER_DISTURBANCES = ("smooth", "impulsive", "mixed", "none", "impulse")
 
 
 def make_disturbance(
     name: str, n_steps: int = 200, tau: float = 0.1, smooth_amplitude: str = "n"
-) -> NoDisturbance | SmoothDisturbance | ImpulsiveDisturbance | MixedDisturbance:
+) -> (
+    NoDisturbance | ImpulseDisturbance | SmoothDisturbance | ImpulsiveDisturbance | MixedDisturbance
+):
     """Build a classical-env disturbance by name (one of ``WAGNER_DISTURBANCES``)."""
     check_choice("disturbance for env=wagner", name, WAGNER_DISTURBANCES)
     smooth = SmoothDisturbance(n_steps, tau, amplitude=smooth_amplitude)
     impulsive = ImpulsiveDisturbance(n_steps, tau)
     return {
         "none": NoDisturbance(n_steps, tau),
+        "impulse": ImpulseDisturbance(n_steps, tau),
         "smooth": smooth,
         "impulsive": impulsive,
         "mixed": MixedDisturbance(smooth, impulsive),

@@ -22,6 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 from sweep.aero.wagner import I_ADOT, I_AEFF, I_ALPHA, I_W1, I_W2, WagnerModel, WagnerParams
+from sweep.batch import rows_times
 from sweep.envs.disturbances import make_disturbance
 from sweep.envs.observations import (
     WAGNER_PRESSURE_SCALE,
@@ -113,7 +114,7 @@ class WagnerPOMDP:
         self._xu = np.zeros((b, 8))
         self._xu[:, :6] = self.model.initial_state(b)
         # Before the first step the "latest lift" is that of the rest state, C x_0 = 0.
-        return (self._xu @ self._m)[:, 7:]
+        return rows_times(self._xu, self._m)[:, 7:]
 
     @property
     def state(self) -> np.ndarray:
@@ -129,7 +130,7 @@ class WagnerPOMDP:
         xu = self._xu
         xu[:, 6] = self.h_ddot[:, self.k]
         xu[:, 7] = actions * p.alpha_ddot_max
-        y = xu @ self._m
+        y = rows_times(xu, self._m)
         before = xu.copy()
         cl = y[:, 6]
         xu[:, :6] = y[:, :6]
