@@ -7,12 +7,15 @@ unbounded lattice the 1-D factor is the convolution with the taps
     e_n = e^{−2b} I_n(2b) = ive(n, 2b),   n ∈ ℤ,
 
 (I_n the modified Bessel function), which decay super-exponentially: for the half step of
-the paper's grid (b = νΔt/(2Δx²) ≈ 0.067) e₆ ≈ 4e−12, so 13 taps are exact to round-off.
+the paper's grid (b = νΔt/(2Δx²) ≈ 0.067) e₆ ≈ 1e−10 and the 13 taps e₋₆ … e₆ miss
+a mass of 2e−12. A warning is issued when the truncated mass 1 − Σe_n exceeds 1e−10.
 Vorticity is zero outside the node box (free space), so each pass is a zero-padded 1-D
 correlation; applying the two passes gives E(τ)ω exactly for the truncated taps.
 """
 
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 from scipy.ndimage import correlate1d
@@ -32,7 +35,14 @@ class IntegratingFactor:
 
     def __init__(self, nu: float, tau: float, dx: float, n_taps: int, dtype=np.float64):
         self.b = nu * tau / dx**2
-        self.taps = heat_taps(self.b, n_taps).astype(dtype)
+        taps = heat_taps(self.b, n_taps)
+        if 1.0 - taps.sum() > 1e-10:
+            warnings.warn(
+                f"{n_taps} integrating-factor taps truncate a mass {1.0 - taps.sum():.1e} "
+                f"at b = ντ/Δx² = {self.b:.3g}; use more taps",
+                stacklevel=2,
+            )
+        self.taps = taps.astype(dtype)
         self.identity = tau == 0.0
 
     def __call__(self, omega: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
