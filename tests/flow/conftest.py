@@ -23,3 +23,8 @@ def paper_solver(cache_dir) -> PlateSolver:
 @pytest.fixture(scope="session")
 def small_solver(cache_dir) -> PlateSolver:
     return PlateSolver(SMALL, cache_dir=cache_dir)
+
+
+@pytest.fixture(scope="session")
+def small_params() -> SolverParams:
+    return SMALL

@@ -11,9 +11,11 @@ by α nose-up, F_D = F_x̂ cos α + F_ŷ sin α and F_L = −F_x̂ sin α + F_ŷ
 For a zero-thickness plate through the pivot no fictitious-force correction is needed.
 The pressure jump is the normal traction, Δp_k = p_lower − p_upper = −f_ŷ,k (positive
 when it pushes the plate up; same sign convention as ``sweep.aero``'s Δp), so
-∫Δp dx̂ is the normal force. The raw IB traction carries a small point-to-point
-oscillation; ``smooth_pressure`` applies a ¼–½–¼ binomial filter (ends kept), and
-``interpolate`` samples linearly at sensor abscissae.
+∫Δp dx̂ is the normal force. The raw IB traction carries a point-to-point
+oscillation of a few per cent (largest next to the leading edge); ``smooth_pressure``
+applies a ¼–½–¼ binomial filter whose end rows (¾–¼) keep Σ Δp_k exactly, so the smoothed
+jump still integrates to the normal force; ``interpolate`` samples linearly at sensor
+abscissae.
 """
 
 from __future__ import annotations
@@ -43,9 +45,11 @@ def pressure_jump(traction: np.ndarray) -> np.ndarray:
 
 
 def smooth_pressure(dp: np.ndarray) -> np.ndarray:
-    """¼–½–¼ binomial smoothing of the pointwise Δp (end points unchanged)."""
-    out = dp.copy()
+    """¼–½–¼ binomial smoothing of the pointwise Δp; ¾–¼ at the ends (conserves Σ Δp_k)."""
+    out = np.empty_like(dp)
     out[1:-1] = 0.25 * dp[:-2] + 0.5 * dp[1:-1] + 0.25 * dp[2:]
+    out[0] = 0.75 * dp[0] + 0.25 * dp[1]
+    out[-1] = 0.75 * dp[-1] + 0.25 * dp[-2]
     return out
 
 

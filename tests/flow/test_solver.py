@@ -1,0 +1,97 @@
+"""Body-frame plate solver: symmetry, signs, loads, immutability, divergence (items 4, 8, 9)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sweep.flow import SolverDiverged
+
+ALPHA10 = np.radians(10.0)
+
+
+def test_zero_incidence_has_no_lift(paper_solver):
+    state = paper_solver.initial_state()
+    for _ in range(100):
+        state, out = paper_solver.step(state, 0.0)
+        assert abs(out.c_L) < 1e-10
+        assert abs(out.c_M) < 1e-10
+    assert out.c_D > 0.3  # skin friction of the young boundary layers (both sides)
+
+
+def test_steady_state_is_symmetric_and_drags(paper_solver):
+    steady = paper_solver.steady_state()
+    assert steady.t == 0.0 and steady.alpha == 0.0 and steady.alpha_dot == 0.0
+    state, out = paper_solver.step(steady, 0.0)
+    assert abs(out.c_L) < 1e-10
+    assert 0.2 < out.c_D < 0.32  # design notes: ≈ 0.26 at t = 5 in the paper box
+
+
+@pytest.fixture(scope="module")
+def alpha10_run(paper_solver):
+    state, outs = paper_solver.run(paper_solver.initial_state(alpha=ALPHA10), 50)
+    return state, outs
+
+
+def test_signs_at_positive_incidence(alpha10_run):
+    _, outs = alpha10_run
+    out = outs[-1]
+    assert out.c_L > 0.4 and out.c_D > 0.0
+    # the lift acts near the quarter chord, ahead of the pivot: nose-up moment ≈ c_L/4
+    assert 0.15 < out.c_M / out.c_L < 0.35
+    dp = out.pressure_at(np.linspace(-0.4, 0.4, 9))
+    assert np.all(dp > 0.0) and dp[0] > dp[-1]  # pushes up, strongest at the leading edge
+
+
+def test_pressure_jump_integrates_to_the_normal_force(alpha10_run):
+    _, outs = alpha10_run
+    for out in outs[10::10]:
+        # normal force per unit span from the wind-tunnel coefficients
+        c_n = out.c_L * np.cos(out.alpha) + out.c_D * np.sin(out.alpha)
+        x = np.linspace(-0.5, 0.5, 2001)
+        for smooth in (True, False):
+            integral = np.trapezoid(out.pressure_at(x, smooth=smooth), x)
+            assert abs(integral - 0.5 * c_n) < 0.02 * abs(0.5 * c_n)
+
+
+def test_step_never_mutates_its_input(paper_solver, alpha10_run):
+    state, _ = alpha10_run
+    before = state.omega.copy()
+    assert not state.omega.flags.writeable and not state.psi.flags.writeable
+    new, _ = paper_solver.step(state, 3.0)
+    assert np.array_equal(state.omega, before)
+    assert new.t == pytest.approx(state.t + paper_solver.params.dt)
+    h = paper_solver.params.dt
+    assert new.alpha == pytest.approx(state.alpha + 0.5 * 3.0 * h * h)
+    assert new.alpha_dot == pytest.approx(3.0 * h)
+
+
+def test_pitch_rate_far_beyond_limit_raises(paper_solver):
+    state = paper_solver.steady_state()
+    outs = []
+    with pytest.raises(SolverDiverged) as info:
+        for _ in range(200):
+            state, out = paper_solver.step(state, 200.0)  # α̇ passes 1.8 within 2 agent steps
+            outs.append(out)
+    assert "CFL" in info.value.cause and info.value.t > 0.0
+    assert all(np.isfinite(o.c_L) for o in outs)
+    assert 1.8 < abs(outs[-1].alpha_dot) < 6.0
+
+
+def test_non_finite_state_raises(paper_solver):
+    steady = paper_solver.steady_state()
+    omega = np.array(steady.omega)
+    omega[100, 30] = np.nan
+    bad = type(steady)(1.0, 0.0, 0.0, omega, np.array(steady.psi))
+    with pytest.raises(SolverDiverged, match="non-finite") as info:
+        paper_solver.step(bad, 0.0)
+    assert info.value.t == pytest.approx(1.0 + paper_solver.params.dt)
+
+
+def test_vorticity_has_coordinates(paper_solver, alpha10_run):
+    state, _ = alpha10_run
+    x, y, omega = paper_solver.vorticity(state)
+    assert omega.shape == (x.size, y.size) == (185, 69)
+    assert x[0] == pytest.approx(-1.26) and y[-1] == pytest.approx(0.51)
+    # Kelvin: an impulsive start from rest keeps zero total circulation (nothing left the box)
+    assert abs(omega.sum()) < 1e-10 * np.abs(omega).sum()
