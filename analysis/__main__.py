@@ -1,0 +1,58 @@
+"""``python -m analysis --runs DIR --out DIR``: every figure and table whose runs exist.
+
+Prints each file written and, for every figure or table that lacks data, the missing cells
+and the exact command that would produce them. Exits 0 on partial or no data.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+from .figures import make_all
+from .load import load_all
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
+    parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
+    parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
+    args = parser.parse_args(argv)
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        data = load_all(args.runs)
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    print(
+        f"analysis: {len(data.runs)} run folders under {args.runs}, experiments: "
+        f"{', '.join(data.names) or 'none'}"
+    )
+    results = make_all(data, args.out)
+
+    written = 0
+    for r in results:
+        title = r.figure if r.experiment is None else f"{r.figure} [{r.experiment}]"
+        state = "drawn" if r.files else "not drawn"
+        if r.files and r.missing:
+            state = "drawn from partial data"
+        print(f"\n{title}: {state}")
+        for path in r.files:
+            print(f"  wrote {path}")
+        written += len(r.files)
+        if r.missing:
+            print("  missing:")
+            for line in r.missing:
+                print(f"    {line}")
+            for command in r.commands:
+                print(f"  produce with: {command}")
+    incomplete = sum(bool(r.missing) for r in results)
+    print(f"\nanalysis: wrote {written} files to {args.out}; {incomplete} figures/tables lack data")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

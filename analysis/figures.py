@@ -1,0 +1,266 @@
+"""The figure registry (SPEC §6) and :func:`make_all`, which draws what the runs allow.
+
+Every entry names the figure, the roles it needs (:class:`analysis.registry.Need`: the
+canonical experiment, the cells as filters on the ``cell`` keys, the files, the seeds and
+the command that produces them) and its drawing function. :func:`make_all` draws
+
+1. each figure from the canonical experiments, with whatever part of its data exists,
+   into ``<out>/<figure>.png|pdf`` (tables ``.md|.tex|.csv``), and lists for the canonical
+   experiments the cells that are missing and the command that would produce them;
+2. each run-based figure again for every other experiment name N found (e.g. ``demo``),
+   every role looked up inside N with its ``relax`` keys unfiltered, into
+   ``<out>/<N>_<figure>.*`` — only where N holds matching cells;
+3. the ``summary`` table of every run with evaluations.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import viscous_figures as vf
+from . import wagner_figures as wf
+from .load import RunData
+from .registry import SEEDS_0_9, Need, Selector, missing
+from .tables import summary_table, summary_text, write_table
+
+Draw = Callable[[RunData, Selector, Path, str], list[Path]]
+
+WAGNER_CURVES = "python -m sweep.launch experiment=wagner_curves -m seed=0-9"
+WAGNER_BASELINES = "python -m sweep.launch experiment=wagner_baselines -m"
+WAGNER_BOXPLOTS = "python -m sweep.launch experiment=wagner_boxplots -m seed=0-9"
+WAGNER_RESPONSES = "python -m sweep.launch experiment=wagner_responses"
+VISCOUS_CURVES = "python -m sweep.launch experiment=viscous_curves -m seed=0-9"
+VISCOUS_BASELINES = "python -m sweep.launch experiment=viscous_baselines -m"
+
+_W, _V, _TD3 = ("wagner",), ("viscous",), ("td3",)
+_OBS_MEM = ("obs", "memory")
+P_AGENTS = tuple(f"proportional-{g}" for g in ("0.25", "0.5", "0.75", "1.0"))
+PULSE_EPISODES = tuple(f"episodes:{d}" for d in vf.PULSES)
+
+
+def _both(kind: str, labels: tuple[str, ...]) -> tuple[str, ...]:
+    return tuple(f"{kind}:{label}" for label in labels)
+
+
+def _wagner_baseline(agent: str, sources: tuple[str, ...]) -> Need:
+    return Need(
+        agent, "wagner_baselines", {"env": _W, "agent": (agent,)}, sources, WAGNER_BASELINES
+    )
+
+
+def _wagner_rl(sources: tuple[str, ...], trained: tuple[str, ...]) -> Need:
+    filters = {
+        "env": _W,
+        "agent": _TD3,
+        "disturbance": trained,
+        "obs": ("full_wake",),
+        "memory": (2,),
+    }
+    return Need("rl", "wagner_boxplots", filters, sources, WAGNER_BOXPLOTS, SEEDS_0_9, _OBS_MEM)
+
+
+def _viscous_baselines(agents: tuple[str, ...], sources: tuple[str, ...]) -> Need:
+    filters = {"env": _V, "agent": agents, "disturbance": ("two_pulses",)}
+    return Need("baselines", "viscous_baselines", filters, sources, VISCOUS_BASELINES)
+
+
+def _viscous_rl(sources: tuple[str, ...], role: str = "rl", seeds=SEEDS_0_9) -> Need:
+    filters = {
+        "env": _V,
+        "agent": _TD3,
+        "disturbance": ("two_pulses",),
+        "obs": ("no_wake", "pressure"),
+        "memory": (4,),
+    }
+    return Need(role, "viscous_curves", filters, sources, VISCOUS_CURVES, seeds, ("memory",))
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """A figure or table of the paper: its roles, its drawing function, whether it is
+    drawn per non-canonical experiment name too."""
+
+    name: str
+    draw: Draw
+    needs: tuple[Need, ...] = field(default=(), hash=False)
+    per_name: bool = True
+
+    @property
+    def roles(self) -> dict[str, Need]:
+        return {n.role: n for n in self.needs}
+
+
+_WL = ("smooth", "impulsive")
+_VD = ("representative", "extreme")
+FIGURES: tuple[FigureSpec, ...] = (
+    FigureSpec(
+        "wagner_training_curves",
+        wf.draw_training_curves,
+        (
+            Need(
+                "rl",
+                "wagner_curves",
+                {
+                    "env": _W,
+                    "agent": _TD3,
+                    "disturbance": _WL,
+                    "obs": ("no_wake", "pressure", "full_wake"),
+                    "memory": (1, 2),
+                },
+                ("evaluations",),
+                WAGNER_CURVES,
+                SEEDS_0_9,
+                _OBS_MEM,
+            ),
+        ),
+    ),
+    FigureSpec(
+        "wagner_boxplots",
+        wf.draw_boxplots,
+        (
+            _wagner_baseline("none", _both("episodes", _WL)),
+            _wagner_baseline("lqg", _both("episodes", _WL)),
+            _wagner_rl(_both("episodes", _WL), ("smooth", "impulsive", "mixed")),
+        ),
+    ),
+    FigureSpec(
+        "wagner_episodes",
+        wf.draw_episodes,
+        (
+            _wagner_baseline("none", _both("series", _WL)),
+            _wagner_baseline("lqg", _both("series", _WL)),
+            _wagner_rl(_both("episodes", _WL) + _both("series", _WL), _WL),
+        ),
+    ),
+    FigureSpec("wagner_step_response", wf.draw_step_response, (), per_name=False),
+    FigureSpec(
+        "wagner_impulse_response",
+        wf.draw_impulse_response,
+        (
+            Need(
+                "lqg",
+                "wagner_responses",
+                {"env": _W, "agent": ("lqg",)},
+                ("series:impulse",),
+                WAGNER_RESPONSES,
+            ),
+        ),
+    ),
+    FigureSpec(
+        "viscous_training_curves",
+        vf.draw_training_curves,
+        (
+            Need(
+                "rl",
+                "viscous_curves",
+                {
+                    "env": _V,
+                    "agent": _TD3,
+                    "disturbance": ("one_pulse", "two_pulses"),
+                    "obs": ("no_wake", "pressure"),
+                    "memory": (4,),
+                },
+                ("evaluations",),
+                VISCOUS_CURVES,
+                SEEDS_0_9,
+                ("memory",),
+            ),
+        ),
+    ),
+    FigureSpec(
+        "viscous_boxplots",
+        vf.draw_boxplots,
+        (
+            _viscous_baselines(("none", *P_AGENTS), PULSE_EPISODES),
+            _viscous_rl(PULSE_EPISODES),
+        ),
+    ),
+    FigureSpec(
+        "viscous_table",
+        vf.draw_table,
+        (
+            _viscous_baselines(("none", *P_AGENTS), _both("episodes", _VD)),
+            _viscous_rl(_both("episodes", _VD)),
+        ),
+    ),
+    FigureSpec(
+        "viscous_episodes",
+        vf.draw_episodes,
+        (
+            _viscous_baselines(("none", *P_AGENTS), _both("series", _VD)),
+            _viscous_rl(_both("episodes", _VD) + _both("series", _VD)),
+        ),
+    ),
+    FigureSpec(
+        "viscous_vorticity",
+        vf.draw_vorticity,
+        (
+            _viscous_baselines(("none",), _both("episodes", _VD) + _both("vorticity", _VD)),
+            _viscous_rl(_both("episodes", _VD)),
+            _viscous_rl(_both("vorticity", _VD), role="rl_vorticity", seeds=None),
+        ),
+    ),
+)
+CANONICAL_NAMES: frozenset[str] = frozenset(n.experiment for f in FIGURES for n in f.needs)
+
+
+@dataclass
+class Result:
+    """What :func:`make_all` did for one figure (and experiment name)."""
+
+    figure: str
+    files: list[Path]
+    missing: list[str] = field(default_factory=list)
+    commands: list[str] = field(default_factory=list)
+    experiment: str | None = None  # None: the canonical experiments
+
+
+def _summarize(needs: tuple[Need, ...], data: RunData) -> tuple[list[str], list[str]]:
+    """Missing lines (one per need when every cell of it is missing, else one per cell) and
+    the commands that produce them, in order."""
+    gaps = missing(needs, data)
+    lines, commands = [], []
+    for need in needs:
+        mine = [text for n, text in gaps if n is need]
+        if not mine:
+            continue
+        cells = need.cells()
+        tails = {text.rsplit(": ", 1)[1] for text in mine}
+        if len(mine) == len(cells) > 1 and len(tails) == 1:
+            keys = " ".join(
+                f"{k}={v[0]}" if len(v) == 1 else f"{k}∈{{{','.join(map(str, v))}}}"
+                for k, v in need.filters.items()
+            )
+            lines.append(f"{need.experiment}: {keys} ({len(cells)} cells): {tails.pop()}")
+        else:
+            lines += mine
+        if need.command not in commands:
+            commands.append(need.command)
+    return lines, commands
+
+
+def make_all(data: RunData, out: str | Path) -> list[Result]:
+    """Draw every figure and table the runs allow into ``out``; never raises on missing data."""
+    out = Path(out)
+    results = []
+    for spec in FIGURES:
+        files = spec.draw(data, Selector(spec.roles), out, spec.name)
+        lines, commands = _summarize(spec.needs, data)
+        results.append(Result(spec.name, files, lines, commands))
+    extra = [n for n in data.names if n not in CANONICAL_NAMES]
+    for name in extra:
+        for spec in FIGURES:
+            if spec.per_name and spec.needs:
+                stem = f"{name}_{spec.name}"
+                files = spec.draw(data, Selector(spec.roles, name), out, stem)
+                if files:
+                    results.append(Result(spec.name, files, experiment=name))
+    if not data.evaluations.empty:
+        summary = summary_table(data.evaluations)
+        files = write_table(summary_text(summary), summary, out, "summary", formats=("md", "csv"))
+        results.append(Result("summary", files))
+    else:
+        results.append(Result("summary", [], ["no evaluations.csv with rows under the runs"]))
+    return results

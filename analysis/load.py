@@ -1,0 +1,291 @@
+"""Run folders → tidy pandas DataFrames (the contract is ``docs/run-folder.md``).
+
+A run folder is ``<runs>/<name>/<env>__<disturbance>__<obs>__m<memory>__<agent>/seed_<seed>/``.
+Run folders are found anywhere below the given directory (``**/seed_*`` holding a
+``config.yaml`` or a ``status.json``), so ``--runs runs`` and ``--runs runs/demo`` both work.
+
+Every frame carries the cell keys of its run as columns (:data:`CELL_KEYS`, read from the
+``cell`` mapping of ``config.yaml``; the path gives them when that file is missing or
+unreadable), plus ``cell`` (the cell folder name) and ``run`` (the run folder path):
+
+- :func:`load_evaluations`: one row per checkpoint evaluation episode, columns
+  :data:`EVALUATION_COLUMNS`;
+- :func:`load_episodes`: one row per final-evaluation episode, columns ``label`` and
+  :data:`EPISODE_COLUMNS`;
+- :func:`load_series`: one row per agent step of the recorded episodes, columns ``label``,
+  ``episode_seed`` (the file's ``seed`` column, renamed so that it cannot be mistaken for
+  the run's seed) and :data:`SERIES_COLUMNS`;
+- :func:`load_vorticity`: the arrays of one ``vorticity.npz``.
+
+``eval_disturbances`` (a list in ``config.yaml``) is stored as a comma-joined string.
+Unreadable files are skipped with a warning: the analysis never fails on partial data.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import warnings
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+CELL_KEYS: tuple[str, ...] = (
+    "name",
+    "env",
+    "disturbance",
+    "obs",
+    "memory",
+    "agent",
+    "gain",
+    "fidelity",
+    "scale",
+    "seed",
+    "total_steps",
+    "eval_disturbances",
+)
+RUN_KEYS: tuple[str, ...] = (*CELL_KEYS, "cell", "run")
+EVALUATION_COLUMNS: tuple[str, ...] = (
+    "step",
+    "eval_disturbance",
+    "episode_seed",
+    "return",
+    "length",
+    "cl_l1",
+    "alpha_ddot_l1",
+    "mean_abs_cl",
+    "power_mean",
+    "terminated",
+    "wall_time",
+)
+EPISODE_COLUMNS: tuple[str, ...] = tuple(
+    c for c in EVALUATION_COLUMNS if c not in ("step", "wall_time")
+)
+SERIES_COLUMNS: tuple[str, ...] = (
+    "k",
+    "t",
+    "h_ddot",
+    "alpha_ddot",
+    "alpha",
+    "alpha_dot",
+    "c_L",
+    "c_D",
+    "c_M",
+    "power",
+)
+
+_CELL_DIR = re.compile(
+    r"^(?P<env>.+?)__(?P<disturbance>.+?)__(?P<obs>.+?)__m(?P<memory>\d+)__(?P<agent>.+)$"
+)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run folder and the cell keys of its ``config.yaml``."""
+
+    path: Path
+    cell: dict[str, Any] = field(hash=False)
+
+    @property
+    def keys(self) -> dict[str, Any]:
+        """Cell keys plus ``cell`` (folder name) and ``run`` (path as string)."""
+        return {**self.cell, "cell": self.path.parent.name, "run": str(self.path)}
+
+
+def _cell_from_path(path: Path) -> dict[str, Any]:
+    cell: dict[str, Any] = dict.fromkeys(CELL_KEYS)
+    m = _CELL_DIR.match(path.parent.name)
+    if m:
+        cell.update(m.groupdict())
+        cell["memory"] = int(cell["memory"])
+    cell["name"] = path.parent.parent.name
+    seed = path.name.removeprefix("seed_")
+    cell["seed"] = int(seed) if seed.lstrip("-").isdigit() else None
+    return cell
+
+
+def read_cell(path: Path) -> dict[str, Any]:
+    """The cell keys of a run folder: ``config.yaml``'s ``cell`` mapping over the path's."""
+    cell = _cell_from_path(path)
+    config = path / "config.yaml"
+    if config.exists():
+        try:
+            import yaml  # PyYAML comes with Hydra/OmegaConf; the path is the fallback
+
+            loaded = (yaml.safe_load(config.read_text()) or {}).get("cell") or {}
+            cell.update({k: loaded[k] for k in CELL_KEYS if k in loaded})
+        except Exception as err:  # a half-written or foreign file must not stop the analysis
+            warnings.warn(f"{config}: {err}; using the path's cell keys", stacklevel=2)
+    ed = cell.get("eval_disturbances")
+    if isinstance(ed, list | tuple):
+        cell["eval_disturbances"] = ",".join(map(str, ed))
+    if cell.get("memory") is not None:
+        cell["memory"] = int(cell["memory"])
+    if cell.get("seed") is not None:
+        cell["seed"] = int(cell["seed"])
+    if cell.get("gain") is not None:
+        cell["gain"] = float(cell["gain"])
+    return cell
+
+
+def find_runs(runs_dir: str | Path) -> list[Run]:
+    """Every run folder below ``runs_dir``, sorted by path."""
+    root = Path(runs_dir)
+    if not root.exists():
+        return []
+    dirs = {
+        p.parent
+        for pattern in ("config.yaml", "status.json", "evaluations.csv", "final")
+        for p in root.rglob(f"seed_*/{pattern}")
+    }
+    return [Run(d, read_cell(d)) for d in sorted(dirs)]
+
+
+def _as_runs(runs: str | Path | Iterable[Run]) -> list[Run]:
+    return find_runs(runs) if isinstance(runs, str | Path) else list(runs)
+
+
+def _read_csv(path: Path) -> pd.DataFrame | None:
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.EmptyDataError, pd.errors.ParserError, OSError) as err:
+        warnings.warn(f"skipping {path}: {err}", stacklevel=3)
+        return None
+    return df if len(df) else None
+
+
+def _with_keys(df: pd.DataFrame, keys: dict[str, Any], first: Iterable[str] = ()) -> pd.DataFrame:
+    head = pd.DataFrame({k: [v] * len(df) for k, v in keys.items()}, index=df.index)
+    extra = pd.DataFrame({k: [v] * len(df) for k, v in first}, index=df.index) if first else None
+    parts = [head] + ([extra] if extra is not None else []) + [df]
+    return pd.concat(parts, axis=1)
+
+
+def _concat(frames: list[pd.DataFrame], columns: tuple[str, ...]) -> pd.DataFrame:
+    if not frames:
+        return pd.DataFrame(columns=list(columns))
+    df = pd.concat(frames, ignore_index=True)
+    for c in columns:
+        if c not in df:
+            df[c] = np.nan
+    if "terminated" in df:
+        df["terminated"] = df["terminated"].map(_as_bool)
+    return df
+
+
+def _as_bool(v: Any) -> bool:
+    return str(v).strip().lower() in ("true", "1", "1.0")
+
+
+def load_evaluations(runs: str | Path | Iterable[Run]) -> pd.DataFrame:
+    """Checkpoint evaluations: :data:`RUN_KEYS` + :data:`EVALUATION_COLUMNS`, one row per
+    evaluation episode."""
+    frames = []
+    for run in _as_runs(runs):
+        path = run.path / "evaluations.csv"
+        if path.exists() and (df := _read_csv(path)) is not None:
+            frames.append(_with_keys(df, run.keys))
+    return _concat(frames, RUN_KEYS + EVALUATION_COLUMNS)
+
+
+def _final_files(run: Run, filename: str, labels: Iterable[str] | None) -> list[Path]:
+    final = run.path / "final"
+    if not final.is_dir():
+        return []
+    wanted = set(labels) if labels is not None else None
+    return [
+        d / filename
+        for d in sorted(final.iterdir())
+        if (d / filename).exists() and (wanted is None or d.name in wanted)
+    ]
+
+
+def load_episodes(
+    runs: str | Path | Iterable[Run], labels: Iterable[str] | None = None
+) -> pd.DataFrame:
+    """Final evaluations: :data:`RUN_KEYS` + ``label`` + :data:`EPISODE_COLUMNS`, one row per
+    episode of ``final/<label>/episodes.csv`` (all labels when ``labels`` is None)."""
+    frames = []
+    for run in _as_runs(runs):
+        for path in _final_files(run, "episodes.csv", labels):
+            if (df := _read_csv(path)) is not None:
+                frames.append(_with_keys(df, run.keys, [("label", path.parent.name)]))
+    return _concat(frames, (*RUN_KEYS, "label", *EPISODE_COLUMNS))
+
+
+def load_series(
+    runs: str | Path | Iterable[Run], labels: Iterable[str] | None = None
+) -> pd.DataFrame:
+    """Recorded time series: :data:`RUN_KEYS` + ``label`` + ``episode_seed`` +
+    :data:`SERIES_COLUMNS` (``c_D``, ``c_M``, ``power`` and ``h_ddot`` NaN where absent)."""
+    frames = []
+    for run in _as_runs(runs):
+        for path in _final_files(run, "series.csv", labels):
+            if (df := _read_csv(path)) is not None:
+                df = df.rename(columns={"seed": "episode_seed"})
+                frames.append(_with_keys(df, run.keys, [("label", path.parent.name)]))
+    return _concat(frames, (*RUN_KEYS, "label", "episode_seed", *SERIES_COLUMNS))
+
+
+def load_status(runs: str | Path | Iterable[Run]) -> pd.DataFrame:
+    """``status.json`` of each run: :data:`RUN_KEYS` + ``state``, ``steps``, ``total_steps_run``."""
+    rows = []
+    for run in _as_runs(runs):
+        path = run.path / "status.json"
+        try:
+            status = json.loads(path.read_text()) if path.exists() else {}
+        except (OSError, json.JSONDecodeError):
+            status = {}
+        rows.append(
+            {
+                **run.keys,
+                "state": status.get("state"),
+                "steps": status.get("steps"),
+                "total_steps_run": status.get("total_steps"),
+            }
+        )
+    return pd.DataFrame(rows, columns=[*RUN_KEYS, "state", "steps", "total_steps_run"])
+
+
+def vorticity_path(run: str | Path, label: str) -> Path:
+    """``<run>/final/<label>/vorticity.npz``."""
+    return Path(run) / "final" / label / "vorticity.npz"
+
+
+def load_vorticity(run: str | Path, label: str) -> dict[str, np.ndarray] | None:
+    """Snapshots ``x`` (nx,), ``y`` (ny,), ``t`` (ns,), ``omega`` (ns, ny, nx), ``alpha`` (ns,),
+    or None when the file is missing or unreadable."""
+    path = vorticity_path(run, label)
+    if not path.exists():
+        return None
+    try:
+        with np.load(path) as npz:
+            return {k: np.asarray(npz[k]) for k in npz.files}
+    except (OSError, ValueError) as err:
+        warnings.warn(f"skipping {path}: {err}", stacklevel=2)
+        return None
+
+
+@dataclass
+class RunData:
+    """Everything :mod:`analysis.figures` reads, loaded once."""
+
+    runs: list[Run]
+    evaluations: pd.DataFrame
+    episodes: pd.DataFrame
+    series: pd.DataFrame
+
+    @property
+    def names(self) -> list[str]:
+        """Experiment names present, sorted."""
+        return sorted({str(r.cell["name"]) for r in self.runs if r.cell.get("name")})
+
+
+def load_all(runs_dir: str | Path) -> RunData:
+    """Find the runs below ``runs_dir`` and load their evaluations, episodes and series."""
+    runs = find_runs(runs_dir)
+    return RunData(runs, load_evaluations(runs), load_episodes(runs), load_series(runs))

@@ -1,0 +1,140 @@
+"""Aggregates over seeds and checkpoints: pure functions of tidy frames and arrays.
+
+Training curves (the paper's §3.3): at checkpoint step s, seed i has the mean over its
+evaluation episodes e of the value v,
+
+    v̄_i(s) = (1/E) Σ_e v_{i,e}(s);
+
+the curve is the mean and the standard deviation over the N seeds present at s,
+
+    μ(s) = (1/N) Σ_i v̄_i(s),   σ(s) = √((1/(N − ddof)) Σ_i (v̄_i(s) − μ(s))²),
+
+with ddof = 0 (numpy's population std, as the paper's Python scripts; a parameter), and
+both μ and σ are then smoothed by a trailing moving average over W = 10 checkpoints,
+
+    μ̃_j = (1/W_j) Σ_{l=j−W_j+1}^{j} μ_l,   W_j = min(W, j + 1),
+
+so the window shrinks to the checkpoints available at the start (and for smoke runs
+with fewer than W checkpoints) instead of dropping them.
+
+Interquartile mean (IQM) of n values: the mean of the values left after removing
+⌊n/4⌋ from each end of the sorted sample (``scipy.stats.trim_mean(x, 0.25)``; for n = 10 the
+mean of the middle 6). Its 95 % confidence interval is a percentile bootstrap
+(``scipy.stats.bootstrap``, fixed ``random_state`` for reproducible figures).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike
+from scipy import stats
+
+
+def seed_means(df: pd.DataFrame, by: Sequence[str], value: str = "return") -> pd.DataFrame:
+    """v̄_i: the mean of ``value`` over the episodes of each seed, per group ``by``."""
+    keys = [*by, "seed"]
+    return df.groupby(keys, dropna=False)[value].mean().reset_index()
+
+
+def mean_std_over_seeds(
+    df: pd.DataFrame, by: Sequence[str], value: str = "return", ddof: int = 0
+) -> pd.DataFrame:
+    """μ and σ over seeds of the per-seed means: columns ``by`` + mean, std, n_seeds."""
+    per_seed = seed_means(df, by, value)
+    grouped = per_seed.groupby(list(by), dropna=False)[value]
+    out = grouped.agg(mean="mean", n_seeds="count").reset_index()
+    out["std"] = grouped.std(ddof=ddof).fillna(0.0).to_numpy()
+    return out[[*by, "mean", "std", "n_seeds"]]
+
+
+def moving_average(x: ArrayLike, window: int = 10) -> np.ndarray:
+    """Trailing moving average with a window that shrinks at the start: x̃_j =
+    mean(x_{j−W_j+1..j}), W_j = min(window, j + 1)."""
+    x = np.asarray(x, dtype=float)
+    if window < 1:
+        raise ValueError("window must be ≥ 1")
+    return pd.Series(x).rolling(window, min_periods=1).mean().to_numpy()
+
+
+def training_curve(
+    evals: pd.DataFrame,
+    by: Sequence[str] = (),
+    value: str = "return",
+    window: int = 10,
+    ddof: int = 0,
+) -> pd.DataFrame:
+    """Per group ``by`` and checkpoint ``step``: mean, std, n_seeds and their moving averages
+    ``mean_smooth``, ``std_smooth`` over ``window`` checkpoints (sorted by step)."""
+    stats_ = mean_std_over_seeds(evals, [*by, "step"], value, ddof)
+    stats_ = stats_.sort_values([*by, "step"]).reset_index(drop=True)
+    if by:
+        groups = stats_.groupby(list(by), dropna=False, sort=False)
+        stats_["mean_smooth"] = groups["mean"].transform(lambda s: moving_average(s, window))
+        stats_["std_smooth"] = groups["std"].transform(lambda s: moving_average(s, window))
+    else:
+        stats_["mean_smooth"] = moving_average(stats_["mean"], window)
+        stats_["std_smooth"] = moving_average(stats_["std"], window)
+    return stats_
+
+
+def iqm(x: ArrayLike) -> float:
+    """Interquartile mean: ``trim_mean(x, 0.25)`` (⌊n/4⌋ values cut from each end)."""
+    x = np.asarray(x, dtype=float)
+    return float(stats.trim_mean(x, 0.25)) if x.size else float("nan")
+
+
+def iqm_ci(
+    x: ArrayLike, confidence: float = 0.95, n_resamples: int = 2000, random_state: int = 0
+) -> tuple[float, float, float]:
+    """(IQM, lower, upper): the IQM and its percentile-bootstrap confidence interval.
+
+    With fewer than 2 values, or identical values, the interval collapses (NaN for n < 2)."""
+    x = np.asarray(x, dtype=float)
+    point = iqm(x)
+    if x.size < 2:
+        return point, float("nan"), float("nan")
+    if np.ptp(x) == 0:
+        return point, point, point
+    res = stats.bootstrap(
+        (x,),
+        lambda sample, axis: stats.trim_mean(sample, 0.25, axis=axis),
+        confidence_level=confidence,
+        n_resamples=n_resamples,
+        method="percentile",
+        random_state=np.random.default_rng(random_state),
+        vectorized=True,
+    )
+    return point, float(res.confidence_interval.low), float(res.confidence_interval.high)
+
+
+def last_checkpoint(evals: pd.DataFrame) -> pd.DataFrame:
+    """The rows of each run's last checkpoint (its largest ``step``)."""
+    if evals.empty:
+        return evals
+    last = evals.groupby("run")["step"].transform("max")
+    return evals[evals["step"] == last]
+
+
+def best_seed(episodes: pd.DataFrame, value: str = "return") -> tuple[str, int] | None:
+    """(run, seed) with the highest mean ``value`` over its episodes, or None if empty."""
+    if episodes.empty:
+        return None
+    means = episodes.groupby(["run", "seed"])[value].mean()
+    run, seed = means.idxmax()
+    return str(run), int(seed)
+
+
+def seed_ranges(seeds: Sequence[int]) -> str:
+    """Compact text of a set of seeds: [0, 1, 2, 5, 7, 8] → '0-2,5,7-8'."""
+    s = sorted(set(int(v) for v in seeds))
+    parts, i = [], 0
+    while i < len(s):
+        j = i
+        while j + 1 < len(s) and s[j + 1] == s[j] + 1:
+            j += 1
+        parts.append(str(s[i]) if i == j else f"{s[i]}-{s[j]}")
+        i = j + 1
+    return ",".join(parts)

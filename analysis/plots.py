@@ -1,0 +1,207 @@
+"""Plot primitives: each draws on ``ax`` (a new axis when None) and returns it; none saves.
+
+- :func:`training_curve`: μ̃(s) with a shaded band μ̃ ± σ̃ (:func:`analysis.metrics.training_curve`);
+- :func:`boxplot`: boxes of samples with whiskers at the minimum and maximum
+  (``whis=(0, 100)``, the paper's convention, not matplotlib's 1.5·IQR);
+- :func:`time_series`: one quantity of one recorded episode vs t (α̈ piecewise constant);
+- :func:`step_response`: Jones' unit step response, Φ(t) overlaid on c_L,cir;
+- :func:`impulse_response`: one quantity of an output-feedback impulse response, with the
+  control decisions (red ×) at t_k and the delayed lift samples they used (red ○ at t_{k−1});
+- :func:`vorticity` and :func:`plate`: a vorticity snapshot in body-centred wind-tunnel
+  coordinates and the plate at angle α.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; never a display
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from numpy.typing import ArrayLike  # noqa: E402
+
+from . import jones  # noqa: E402
+from .style import BLACK, LABELS, RED  # noqa: E402
+
+VORTICITY_LEVELS = (-200.0, -15.0, -9.0, -3.0, 3.0, 9.0, 15.0, 200.0)
+"""The paper's vorticity contour levels."""
+VORTICITY_COLORS = (
+    (0.03, 0.19, 0.42),
+    (0.26, 0.57, 0.78),
+    (0.62, 0.79, 0.88),
+    (1.0, 1.0, 1.0, 0.0),  # |ω| < 3: not filled
+    (0.99, 0.73, 0.63),
+    (0.94, 0.23, 0.17),
+    (0.40, 0.0, 0.05),
+)
+"""Fill colours of the bands between consecutive levels (negative blue, positive red)."""
+
+
+def _axis(ax: Axes | None) -> Axes:
+    return ax if ax is not None else plt.subplots()[1]
+
+
+def training_curve(
+    curve: pd.DataFrame,
+    ax: Axes | None = None,
+    *,
+    color: Any = BLACK,
+    linestyle: str = "-",
+    label: str | None = None,
+    smooth: bool = True,
+    shade: float = 0.15,
+) -> Axes:
+    """Line μ̃(step) and band μ̃ ± σ̃ from a frame with columns step, mean(_smooth), std(_smooth)."""
+    ax = _axis(ax)
+    suffix = "_smooth" if smooth else ""
+    x = curve["step"].to_numpy(float)
+    y = curve[f"mean{suffix}"].to_numpy(float)
+    s = curve[f"std{suffix}"].to_numpy(float)
+    ax.plot(x, y, color=color, linestyle=linestyle, label=label)
+    ax.fill_between(x, y - s, y + s, color=color, alpha=shade, linewidth=0)
+    return ax
+
+
+def boxplot(
+    samples: Sequence[ArrayLike],
+    positions: Sequence[float],
+    ax: Axes | None = None,
+    *,
+    colors: Sequence[Any] | None = None,
+    linestyles: Sequence[str] | None = None,
+    width: float = 0.6,
+) -> Axes:
+    """Boxes (quartiles, median) with whiskers at min and max; empty samples are skipped."""
+    ax = _axis(ax)
+    n = len(samples)
+    colors = list(colors) if colors is not None else [BLACK] * n
+    linestyles = list(linestyles) if linestyles is not None else ["-"] * n
+    for x, pos, color, ls in zip(samples, positions, colors, linestyles, strict=True):
+        x = np.asarray(x, dtype=float)
+        x = x[np.isfinite(x)]
+        if not x.size:
+            continue
+        line = {"color": color, "linestyle": ls, "linewidth": 1.0}
+        ax.boxplot(
+            [x],
+            positions=[pos],
+            whis=(0, 100),
+            widths=width,
+            showfliers=False,
+            manage_ticks=False,
+            boxprops=line,
+            whiskerprops=line,
+            capprops={"color": color, "linewidth": 1.0},
+            medianprops={"color": color, "linewidth": 1.5},
+        )
+    return ax
+
+
+def time_series(series: pd.DataFrame, quantity: str, ax: Axes | None = None, **line: Any) -> Axes:
+    """``quantity`` vs t of one episode; α̈ and ḧ as steps (piecewise constant over τ)."""
+    ax = _axis(ax)
+    steps = quantity in ("alpha_ddot", "h_ddot")
+    ax.plot(
+        series["t"].to_numpy(float),
+        series[quantity].to_numpy(float),
+        drawstyle="steps-post" if steps else "default",
+        **line,
+    )
+    ax.set_ylabel(LABELS.get(quantity, quantity))
+    return ax
+
+
+def step_response(
+    quantity: str = "c_L_cir", ax: Axes | None = None, t_end: float = 40.0, **line: Any
+) -> Axes:
+    """Jones' unit step response: ``c_L_cir`` (with Φ(t) overlaid, dashed), ``x1`` or ``x2``."""
+    ax = _axis(ax)
+    t = np.linspace(0.0, t_end, 801)
+    c_l, x = jones.step_response(t)
+    line = {"color": BLACK} | line
+    if quantity == "c_L_cir":
+        ax.plot(t, c_l, label=r"$c_{L,\mathrm{cir}}$ (state space)", **line)
+        phi = jones.wagner_function(t)
+        ax.plot(t, phi, color=RED, linestyle="--", label=r"$\Phi(t)$ (Jones)")
+        ax.set_ylabel(LABELS["c_L_cir"])
+    else:
+        i = {"x1": 0, "x2": 1}[quantity]
+        ax.plot(t, x[:, i], **line)
+        ax.set_ylabel(rf"$\hat{{x}}_{i + 1}$")
+    ax.set_xlabel(LABELS["t"])
+    return ax
+
+
+def impulse_response(
+    series: pd.DataFrame,
+    quantity: str,
+    ax: Axes | None = None,
+    *,
+    t_max: float | None = None,
+    highlight_k: int | None = None,
+    **line: Any,
+) -> Axes:
+    """One quantity of an output-feedback episode vs t up to ``t_max``.
+
+    α̈ is piecewise constant from its decision instant t_k: the decisions are marked with
+    red × at (t_k, α̈_k). The lift that decision k used is c_L,k−1 (one step of delay):
+    the c_L panel marks those samples with red ○ at t_{k−1}. ``highlight_k`` draws dotted
+    verticals at t_{k−1} and t_k to show one decision and its delayed measurement."""
+    ax = _axis(ax)
+    s = series if t_max is None else series[series["t"] <= t_max + 1e-9]
+    t = s["t"].to_numpy(float)
+    y = s[quantity].to_numpy(float)
+    line = {"color": BLACK} | line
+    steps = quantity in ("alpha_ddot", "h_ddot")
+    ax.plot(t, y, drawstyle="steps-post" if steps else "default", **line)
+    marker = {"linestyle": "none", "markersize": 4, "color": RED}
+    if quantity == "alpha_ddot":
+        ax.plot(t[1:], y[1:], marker="x", label=r"control decision at $t_k$", **marker)
+    elif quantity == "c_L":
+        used = r"lift $c_{L,k-1}$ used at $t_k$"
+        ax.plot(t[:-1], y[:-1], marker="o", markerfacecolor="none", label=used, **marker)
+    if highlight_k is not None and 1 <= highlight_k < len(t):
+        for tk in (t[highlight_k - 1], t[highlight_k]):
+            ax.axvline(tk, color=RED, linestyle=":", linewidth=0.8)
+    ax.set_ylabel(LABELS.get(quantity, quantity))
+    return ax
+
+
+def plate(
+    alpha: float, ax: Axes | None = None, *, color: Any = "white", linewidth: float = 2.5
+) -> Axes:
+    """The plate of chord 1 about the midchord at angle α (nose-up positive, clockwise):
+    leading edge at (−½ cos α, ½ sin α), trailing edge at (½ cos α, −½ sin α)."""
+    ax = _axis(ax)
+    c, s = 0.5 * np.cos(alpha), 0.5 * np.sin(alpha)
+    ax.plot([-c, c], [s, -s], color=color, linewidth=linewidth, solid_capstyle="butt", zorder=5)
+    return ax
+
+
+def vorticity(
+    snapshot: Mapping[str, np.ndarray],
+    index: int,
+    ax: Axes | None = None,
+    *,
+    filled: bool = True,
+    levels: Sequence[float] = VORTICITY_LEVELS,
+    plate_color: Any = "white",
+) -> Axes:
+    """Contours of ω = ``omega[index]`` on the (x, y) grid: filled bands (RL) or black dotted
+    lines (no control), then the plate at ``alpha[index]``."""
+    ax = _axis(ax)
+    x, y, omega = snapshot["x"], snapshot["y"], snapshot["omega"][index]
+    if filled:
+        ax.contourf(x, y, omega, levels=list(levels), colors=list(VORTICITY_COLORS))
+    else:
+        ax.contour(x, y, omega, levels=list(levels), colors="k", linestyles=":", linewidths=0.5)
+    if "alpha" in snapshot:
+        plate(float(snapshot["alpha"][index]), ax, color=plate_color)
+    ax.set_aspect("equal")
+    return ax

@@ -1,0 +1,230 @@
+"""Figures and the Table of the viscous environment, composed from :mod:`analysis.plots`.
+
+Each ``draw_*(data, select, out, stem)`` draws what the selected rows allow and returns the
+files written (none when no row matches); it never raises on partial data.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import pandas as pd
+from matplotlib import patheffects
+from matplotlib.lines import Line2D
+
+from . import plots
+from .load import RunData, load_vorticity
+from .metrics import best_seed, training_curve
+from .registry import Selector, save
+from .style import (
+    BLACK,
+    DARK_GREY,
+    DISTURBANCE_LABELS,
+    LABELS,
+    OBS_COLORS,
+    OBS_LABELS,
+    PAPER_RC,
+    PULSE_LINESTYLES,
+    TEXT_WIDTH,
+    agent_label,
+    agent_style,
+    gain_of,
+)
+from .tables import viscous_table, viscous_table_text, write_table
+from .wagner_figures import _episode, _letter, best_rl_series
+
+PULSES = ("one_pulse", "two_pulses", "three_pulses")
+DETERMINISTIC = ("representative", "extreme")
+RL_OBS = ("no_wake", "pressure")
+
+
+def draw_training_curves(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """Return vs steps per training disturbance (one, two pulses); colour = obs, line style =
+    evaluation disturbance (one solid, two dashed, three dotted)."""
+    ev = select(data.evaluations, "rl")
+    columns = [d for d in ("one_pulse", "two_pulses") if (ev["disturbance"] == d).any()]
+    if not columns:
+        return []
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(
+            1,
+            len(columns),
+            figsize=(TEXT_WIDTH * len(columns) / 2, 2.3),
+            squeeze=False,
+            sharey=True,
+            layout="constrained",
+        )
+        for j, dist in enumerate(columns):
+            ax = axes[0, j]
+            rows = ev[ev["disturbance"] == dist]
+            for (obs, evd), cell in rows.groupby(["obs", "eval_disturbance"], sort=True):
+                curve = training_curve(cell, value="return", window=10)
+                plots.training_curve(
+                    curve,
+                    ax,
+                    color=OBS_COLORS.get(obs, BLACK),
+                    linestyle=PULSE_LINESTYLES.get(evd, "-."),
+                )
+            ax.set_title(f"{_letter(j)} trained on {DISTURBANCE_LABELS[dist]}")
+            ax.set_xlabel(LABELS["step"])
+            ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+        axes[0, 0].set_ylabel(LABELS["return"])
+        obs_present = [o for o in OBS_COLORS if (ev["obs"] == o).any()]
+        evd_present = [d for d in PULSES if (ev["eval_disturbance"] == d).any()]
+        handles = [Line2D([], [], color=OBS_COLORS[o]) for o in obs_present]
+        handles += [Line2D([], [], color=BLACK, linestyle=PULSE_LINESTYLES[d]) for d in evd_present]
+        texts = [OBS_LABELS[o] for o in obs_present]
+        texts += [f"eval. {DISTURBANCE_LABELS[d]}" for d in evd_present]
+        fig.legend(handles, texts, loc="outside upper center", ncols=len(handles))
+        return save(fig, out, stem)
+
+
+def _controllers(episodes: pd.DataFrame) -> list[tuple[str, pd.DataFrame, dict]]:
+    """(label, rows, style) per controller: none, P by gain, RL by obs."""
+    out = []
+    base = episodes[episodes["agent"] != "td3"]
+    for agent in sorted(base["agent"].unique(), key=lambda a: (gain_of(a) or -1.0, a)):
+        out.append((agent_label(agent), base[base["agent"] == agent], agent_style(agent)))
+    rl = episodes[episodes["agent"] == "td3"]
+    for obs in sorted(rl["obs"].unique(), key=lambda o: list(OBS_COLORS).index(o)):
+        style = {"color": OBS_COLORS.get(obs, BLACK)}
+        text = "RL with\npressure" if obs == "pressure" else f"RL\n{OBS_LABELS.get(obs, obs)}"
+        out.append((text, rl[rl["obs"] == obs], style))
+    return out
+
+
+def draw_boxplots(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """Return and ‖c_L‖₁ over the random one/two/three-pulse episodes (solid/dashed/dotted):
+    no control, P (4 gains), RL without/with pressure trained on two pulses."""
+    ep = pd.concat(
+        [select(data.episodes, "baselines", PULSES), select(data.episodes, "rl", PULSES)]
+    )
+    if ep.empty:
+        return []
+    groups = _controllers(ep)
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(2, 1, figsize=(TEXT_WIDTH, 3.8), sharex=True, layout="constrained")
+        for ax, value in zip(axes, ("return", "cl_l1"), strict=True):
+            for i, (_, rows, style) in enumerate(groups):
+                samples = [rows.loc[rows["label"] == d, value].to_numpy() for d in PULSES]
+                plots.boxplot(
+                    samples,
+                    [i - 0.27, i, i + 0.27],
+                    ax,
+                    colors=[style["color"]] * 3,
+                    linestyles=[PULSE_LINESTYLES[d] for d in PULSES],
+                    width=0.22,
+                )
+            ax.set_ylabel(LABELS[value])
+        axes[1].set_xticks(range(len(groups)), [g[0] for g in groups])
+        axes[1].set_xlim(-0.6, len(groups) - 0.4)
+        axes[0].legend(
+            [Line2D([], [], color=BLACK, linestyle=PULSE_LINESTYLES[d]) for d in PULSES],
+            [DISTURBANCE_LABELS[d] for d in PULSES],
+            loc="lower right",
+            ncols=3,
+        )
+        return save(fig, out, stem)
+
+
+def draw_table(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """The viscous Table (Markdown, LaTeX, CSV) with the paper's values beside ours."""
+    ep = pd.concat(
+        [
+            select(data.episodes, "baselines", DETERMINISTIC),
+            select(data.episodes, "rl", DETERMINISTIC),
+        ]
+    )
+    if ep.empty:
+        return []
+    table = viscous_table(ep)
+    text, latex = viscous_table_text(table)
+    return write_table(text, table, out, stem, latex_headers=latex)
+
+
+def draw_episodes(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """α̈, α, c_L vs t of the representative and extreme episodes: none, P ×4, best RL."""
+    columns = []
+    for label in DETERMINISTIC:
+        base = select(data.series, "baselines", [label])
+        lines = [
+            (a, base[base["agent"] == a])
+            for a in sorted(base["agent"].unique(), key=lambda a: gain_of(a) or -1)
+        ]
+        rl = best_rl_series(data, select, "rl", label)
+        lines += [("td3", rl)] if len(rl) else []
+        if lines:
+            columns.append((label, lines))
+    if not columns:
+        return []
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(
+            3,
+            len(columns),
+            figsize=(TEXT_WIDTH * len(columns) / 2, 4.2),
+            squeeze=False,
+            sharex=True,
+            layout="constrained",
+        )
+        for j, (label, lines) in enumerate(columns):
+            for agent, series in lines:
+                ep = _episode(series, None)
+                style = agent_style(agent)
+                for i, q in enumerate(("alpha_ddot", "alpha", "c_L")):
+                    plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
+            axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[label]} episode")
+            axes[-1, j].set_xlabel(LABELS["t"])
+        axes[-1, -1].legend(loc="best", ncols=2)
+        return save(fig, out, stem)
+
+
+def _best_vorticity_run(data: RunData, select: Selector, label: str) -> str | None:
+    ep = select(data.episodes, "rl", [label])
+    runs = [r for r in ep["run"].unique() if load_vorticity(r, label) is not None]
+    best = best_seed(ep[ep["run"].isin(runs)])
+    return best[0] if best else None
+
+
+def draw_vorticity(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """Vorticity contours at the snapshot times: best RL filled, no control black dotted; the
+    plate in white (no control) and dark grey (RL)."""
+    columns = []
+    for label in DETERMINISTIC:
+        rl_run = _best_vorticity_run(data, select, label)
+        base = select(data.episodes, "baselines", [label])
+        none_runs = [r for r in base.loc[base["agent"] == "none", "run"].unique()]
+        none = next((v for r in none_runs if (v := load_vorticity(r, label)) is not None), None)
+        rl = load_vorticity(rl_run, label) if rl_run else None
+        if rl is not None or none is not None:
+            columns.append((label, rl, none))
+    if not columns:
+        return []
+    n_snap = max(len((rl if rl is not None else none)["t"]) for _, rl, none in columns)
+    white = [patheffects.withStroke(linewidth=3.5, foreground=BLACK)]
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(
+            n_snap,
+            len(columns),
+            figsize=(TEXT_WIDTH * len(columns) / 2, 0.2 + 1.15 * n_snap),
+            squeeze=False,
+            sharex=True,
+            sharey=True,
+            layout="constrained",
+        )
+        for j, (label, rl, none) in enumerate(columns):
+            ref = rl if rl is not None else none
+            for i, t in enumerate(ref["t"]):
+                ax = axes[i, j]
+                if rl is not None:
+                    plots.vorticity(rl, i, ax, filled=True, plate_color=DARK_GREY)
+                if none is not None:
+                    k = int(abs(none["t"] - t).argmin())
+                    plots.vorticity(none, k, ax, filled=False, plate_color="white")
+                    ax.lines[-1].set_path_effects(white)
+                ax.text(0.01, 0.95, f"$t$ = {t:.2f}", transform=ax.transAxes, va="top")
+            axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[label]} episode")
+            axes[-1, j].set_xlabel(LABELS["x"])
+        for ax in axes[:, 0]:
+            ax.set_ylabel(LABELS["y"])
+        return save(fig, out, stem)

@@ -1,0 +1,220 @@
+"""Figures of the classical (Wagner / Jones) environment, composed from :mod:`analysis.plots`.
+
+Each ``draw_*(data, select, out, stem)`` draws what the selected rows allow and returns the
+files written (none when no row matches); it never raises on partial data.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.lines import Line2D
+
+from . import plots
+from .load import RunData
+from .metrics import best_seed, training_curve
+from .registry import Selector, save
+from .style import (
+    BLACK,
+    DISTURBANCE_LABELS,
+    LABELS,
+    MEMORY_LINESTYLES,
+    OBS_COLORS,
+    OBS_LABELS,
+    PAPER_RC,
+    TEXT_WIDTH,
+    VIOLET,
+    WAGNER_DISTURBANCE_LINESTYLES,
+    agent_label,
+    agent_style,
+)
+
+WAGNER_DISTURBANCES = ("smooth", "impulsive")
+RL_TRAINING = ("smooth", "impulsive", "mixed")
+PANEL = "({})"
+
+
+def _letter(i: int) -> str:
+    return PANEL.format("abcdefgh"[i])
+
+
+def draw_training_curves(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """Length and return vs steps, one column per training disturbance; colour = obs,
+    solid memory 1 / dashed memory 2; each seed evaluated on its training disturbance."""
+    ev = select(data.evaluations, "rl")
+    ev = ev[ev["eval_disturbance"] == ev["disturbance"]]
+    columns = [d for d in WAGNER_DISTURBANCES if (ev["disturbance"] == d).any()]
+    if not columns:
+        return []
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(
+            2,
+            len(columns),
+            figsize=(TEXT_WIDTH * len(columns) / 2, 3.6),
+            squeeze=False,
+            sharex="col",
+            layout="constrained",
+        )
+        handles = {}
+        for j, dist in enumerate(columns):
+            rows = ev[ev["disturbance"] == dist]
+            for (obs, memory), cell in rows.groupby(["obs", "memory"], sort=True):
+                color = OBS_COLORS.get(obs, BLACK)
+                ls = MEMORY_LINESTYLES.get(int(memory), "-.")
+                label = f"{OBS_LABELS.get(obs, obs)}, memory {int(memory)}"
+                for i, value in enumerate(("length", "return")):
+                    curve = training_curve(cell, value=value, window=10)
+                    plots.training_curve(curve, axes[i, j], color=color, linestyle=ls)
+                handles[label] = Line2D([], [], color=color, linestyle=ls)
+            axes[0, j].set_title(f"{_letter(j)} trained on {DISTURBANCE_LABELS[dist]}")
+            axes[1, j].set_xlabel(LABELS["step"])
+            for i, value in enumerate(("length", "return")):
+                axes[i, j].set_ylabel(LABELS[value])
+                axes[i, j].ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+        fig.legend(
+            handles.values(), handles.keys(), loc="outside upper center", ncols=min(3, len(handles))
+        )
+        return save(fig, out, stem)
+
+
+def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
+    groups = []
+    several = rl[["obs", "memory"]].drop_duplicates().shape[0] > 1
+    for dist in RL_TRAINING:
+        for (obs, memory), rows in rl[rl["disturbance"] == dist].groupby(["obs", "memory"]):
+            text = f"RL trained on\n{DISTURBANCE_LABELS[dist]}"
+            if several:
+                text += f"\n({OBS_LABELS.get(obs, obs)}, m{int(memory)})"
+            groups.append((text, rows))
+    return groups
+
+
+def draw_boxplots(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """Returns of final episodes on smooth (solid) and impulsive (dotted) disturbances: no
+    control, LQG, and RL trained on smooth / impulsive / mixed; whiskers at min and max."""
+    labels = WAGNER_DISTURBANCES
+    groups = []
+    for role, agent in (("none", "none"), ("lqg", "lqg")):
+        rows = select(data.episodes, role, labels)
+        if len(rows):
+            groups.append((agent_label(agent), rows, agent_style(agent)["color"]))
+    rl = select(data.episodes, "rl", labels)
+    groups += [(text, rows, VIOLET) for text, rows in _rl_groups(rl)]
+    if not groups:
+        return []
+    with plt.rc_context(PAPER_RC):
+        fig, ax = plt.subplots(figsize=(TEXT_WIDTH, 2.6), layout="constrained")
+        for i, (_, rows, color) in enumerate(groups):
+            samples = [rows.loc[rows["label"] == d, "return"].to_numpy() for d in labels]
+            styles = [WAGNER_DISTURBANCE_LINESTYLES[d] for d in labels]
+            plots.boxplot(
+                samples, [i - 0.2, i + 0.2], ax, colors=[color] * 2, linestyles=styles, width=0.32
+            )
+        ax.set_xticks(range(len(groups)), [g[0] for g in groups])
+        ax.set_xlim(-0.6, len(groups) - 0.4)
+        ax.set_ylabel(LABELS["return"])
+        ax.legend(
+            [
+                Line2D([], [], color=BLACK, linestyle=WAGNER_DISTURBANCE_LINESTYLES[d])
+                for d in labels
+            ],
+            [f"{d} episodes" for d in labels],
+            loc="lower left",
+        )
+        return save(fig, out, stem)
+
+
+def _episode(series: pd.DataFrame, episode_seed) -> pd.DataFrame:
+    """The rows of one recorded episode (``episode_seed``, else the first one), sorted by k."""
+    if episode_seed is not None and (series["episode_seed"] == episode_seed).any():
+        rows = series[series["episode_seed"] == episode_seed]
+    else:
+        rows = series[series["episode_seed"] == series["episode_seed"].min()]
+    return rows.sort_values("k")
+
+
+def best_rl_series(
+    data: RunData, select: Selector, role: str, label: str, train: str | None = None
+) -> pd.DataFrame:
+    """Series of the RL run with the highest mean final return on ``label`` (among the role's
+    cells trained on ``train`` when given) — the paper's "best available RL agent"."""
+    ep = select(data.episodes, role, [label])
+    if train is not None:
+        ep = ep[ep["disturbance"] == train]
+    series = select(data.series, role, [label])
+    ep = ep[ep["run"].isin(series["run"].unique())]
+    best = best_seed(ep)
+    return series[series["run"] == best[0]] if best else series.iloc[:0]
+
+
+def draw_episodes(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """ḧ, α̈, c_L vs t of one smooth and one impulsive episode: no control, LQG, best RL."""
+    columns = []
+    for dist in WAGNER_DISTURBANCES:
+        lines = [(agent, select(data.series, agent, [dist])) for agent in ("none", "lqg")]
+        lines.append(("td3", best_rl_series(data, select, "rl", dist, train=dist)))
+        lines = [(a, s) for a, s in lines if len(s)]
+        if lines:
+            columns.append((dist, lines))
+    if not columns:
+        return []
+    quantities = ("h_ddot", "alpha_ddot", "c_L")
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(
+            3,
+            len(columns),
+            figsize=(TEXT_WIDTH * len(columns) / 2, 4.2),
+            squeeze=False,
+            sharex=True,
+            layout="constrained",
+        )
+        for j, (dist, lines) in enumerate(columns):
+            seed = lines[0][1]["episode_seed"].min()
+            disturbance = _episode(lines[0][1], seed)
+            plots.time_series(disturbance, "h_ddot", axes[0, j], color=BLACK)
+            for agent, series in lines:
+                ep = _episode(series, seed)
+                style = agent_style(agent)
+                for i, q in enumerate(quantities[1:], start=1):
+                    plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
+            axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[dist]} disturbance")
+            axes[-1, j].set_xlabel(LABELS["t"])
+        axes[-1, 0].legend(loc="best")
+        return save(fig, out, stem)
+
+
+def draw_step_response(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """Jones' unit step response: c_L,cir with Φ(t) overlaid, and the states x̂₁, x̂₂."""
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(1, 3, figsize=(TEXT_WIDTH, 1.9), layout="constrained")
+        for ax, q in zip(axes, ("c_L_cir", "x1", "x2"), strict=True):
+            plots.step_response(q, ax)
+        axes[0].legend(loc="lower right")
+        return save(fig, out, stem)
+
+
+def draw_impulse_response(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+    """c_L, α̈, α̇, α after one ḧ impulse under LQG output feedback, with the decisions at
+    t_k (red ×) and the delayed lift samples they used (red ○ at t_{k−1})."""
+    series = select(data.series, "lqg", ["impulse"])
+    if series.empty:
+        return []
+    ep = _episode(series, None)
+    t = ep["t"].to_numpy(float)
+    tau = float(t[1] - t[0]) if len(t) > 1 else 0.1
+    hit = np.flatnonzero(np.abs(ep["h_ddot"].fillna(0).to_numpy(float)) > 0)
+    k0 = int(hit[0]) if hit.size else 0
+    t_max = t[0] + (k0 + 30) * tau
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(
+            4, 1, figsize=(TEXT_WIDTH / 2, 4.6), sharex=True, layout="constrained"
+        )
+        for ax, q in zip(axes, ("c_L", "alpha_ddot", "alpha_dot", "alpha"), strict=True):
+            plots.impulse_response(ep, q, ax, t_max=t_max, highlight_k=k0 + 1)
+        axes[0].legend(loc="upper right")
+        axes[1].legend(loc="upper right")
+        axes[-1].set_xlabel(LABELS["t"])
+        return save(fig, out, stem)
