@@ -241,22 +241,35 @@ def _summarize(needs: tuple[Need, ...], data: RunData) -> tuple[list[str], list[
     return lines, commands
 
 
+def _draw(
+    spec: FigureSpec, data: RunData, select: Selector, out: Path, stem: str
+) -> tuple[list[Path], list[str]]:
+    """Draw one figure; an unexpected error becomes a reported line, never a crash."""
+    try:
+        return spec.draw(data, select, out, stem), []
+    except Exception as err:  # partial or odd data must not stop the other figures
+        import matplotlib.pyplot as plt
+
+        plt.close("all")
+        return [], [f"drawing failed: {type(err).__name__}: {err}"]
+
+
 def make_all(data: RunData, out: str | Path) -> list[Result]:
     """Draw every figure and table the runs allow into ``out``; never raises on missing data."""
     out = Path(out)
     results = []
     for spec in FIGURES:
-        files = spec.draw(data, Selector(spec.roles), out, spec.name)
+        files, failure = _draw(spec, data, Selector(spec.roles), out, spec.name)
         lines, commands = _summarize(spec.needs, data)
-        results.append(Result(spec.name, files, lines, commands))
+        results.append(Result(spec.name, files, failure + lines, commands))
     extra = [n for n in data.names if n not in CANONICAL_NAMES]
     for name in extra:
         for spec in FIGURES:
             if spec.per_name and spec.needs:
                 stem = f"{name}_{spec.name}"
-                files = spec.draw(data, Selector(spec.roles, name), out, stem)
-                if files:
-                    results.append(Result(spec.name, files, experiment=name))
+                files, failure = _draw(spec, data, Selector(spec.roles, name), out, stem)
+                if files or failure:
+                    results.append(Result(spec.name, files, failure, experiment=name))
     if not data.evaluations.empty:
         summary = summary_table(data.evaluations)
         files = write_table(summary_text(summary), summary, out, "summary", formats=("md", "csv"))

@@ -172,6 +172,8 @@ def _concat(frames: list[pd.DataFrame], columns: tuple[str, ...]) -> pd.DataFram
     for c in columns:
         if c not in df:
             df[c] = np.nan
+    if "gain" in df:
+        df["gain"] = pd.to_numeric(df["gain"], errors="coerce")
     if "terminated" in df:
         df["terminated"] = df["terminated"].map(_as_bool)
     return df

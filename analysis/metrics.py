@@ -44,8 +44,9 @@ def mean_std_over_seeds(
 ) -> pd.DataFrame:
     """μ and σ over seeds of the per-seed means: columns ``by`` + mean, std, n_seeds."""
     per_seed = seed_means(df, by, value)
-    grouped = per_seed.groupby(list(by), dropna=False)[value]
-    out = grouped.agg(mean="mean", n_seeds="count").reset_index()
+    keys = list(by) if by else [pd.Series(0, index=per_seed.index)]
+    grouped = per_seed.groupby(keys, dropna=False)[value]
+    out = grouped.agg(mean="mean", n_seeds="count").reset_index(drop=not by)
     out["std"] = grouped.std(ddof=ddof).fillna(0.0).to_numpy()
     return out[[*by, "mean", "std", "n_seeds"]]
 

@@ -1,0 +1,25 @@
+"""Fixtures: the synthetic run tree of :mod:`fixture_runs`, built once per session."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+import fixture_runs  # noqa: E402
+
+from analysis.load import RunData, load_all  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def run_tree(tmp_path_factory) -> Path:
+    """A complete run tree: every canonical experiment plus a smoke ``demo`` experiment."""
+    return fixture_runs.build_tree(tmp_path_factory.mktemp("runs"))
+
+
+@pytest.fixture(scope="session")
+def run_data(run_tree) -> RunData:
+    return load_all(run_tree)
