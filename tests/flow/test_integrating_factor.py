@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from sweep.flow.grid import Grid
 from sweep.flow.integrating_factor import IntegratingFactor, heat_taps
 

@@ -107,7 +107,9 @@ def main(argv: list[str] | None = None) -> int:
         writer.writerow(["t", "c_L", "c_D", "c_M"])
         for _ in range(n_steps):
             state, out = solver.step(state, schedule_value(schedule, state.t), pulses)
-            writer.writerow([f"{out.t:.6f}", f"{out.c_L:.10g}", f"{out.c_D:.10g}", f"{out.c_M:.10g}"])
+            writer.writerow(
+                [f"{out.t:.6f}", f"{out.c_L:.10g}", f"{out.c_D:.10g}", f"{out.c_M:.10g}"]
+            )
             while snaps and state.t >= snaps[0] - 0.5 * params.dt:
                 x, y, omega = solver.vorticity(state)
                 snap_dir.mkdir(parents=True, exist_ok=True)

@@ -6,7 +6,8 @@ For the index-2 system (y = ω, z = f the surface traction)
 
 with E(τ) = exp(τA) the exact integrating factor, the s = 3 stages are (c̃₀ = 0)
 
-    Y_{i+1} = E(c̃_i h) y_k + h Σ_{j≤i} ã_{ij} E((c̃_i − c̃_{j−1})h) [r₁(Y_j, t_k + c̃_{j−1}h) + B₁ z_j],
+    Y_{i+1} = E(c̃_i h) y_k + h Σ_{j≤i} ã_{ij} E((c̃_i − c̃_{j−1})h) w_j,
+    w_j = r₁(Y_j, t_k + c̃_{j−1}h) + B₁ z_j,
     B₂ Y_{i+1} = r₂(t_k + c̃_i h),      y_{k+1} = Y₄,
 
 ã₁₁ = ½; ã₂₁ = √3/3, ã₂₂ = (3 − √3)/3; ã₃₁ = (3 + √3)/6, ã₃₂ = −√3/3, ã₃₃ = (3 + √3)/6;

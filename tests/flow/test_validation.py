@@ -1,0 +1,100 @@
+"""Long validation runs (slow): Wagner, box size, refinement, frame, the paper's Table.
+
+Acceptance items 5 and 6 and the representative-episode check of SPEC §3.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from inertial_reference import InertialPlate
+
+from sweep.flow import PlateSolver, PulseParams, SolverParams
+
+ALPHA = np.radians(10.0)
+
+
+def wagner(t):
+    """Jones' approximation of Wagner's function, s = 2t semichords."""
+    s = 2.0 * np.asarray(t)
+    return 1.0 - 0.165 * np.exp(-0.0455 * s) - 0.335 * np.exp(-0.3 * s)
+
+
+def impulsive_lift(params: SolverParams, t_end: float, cache_dir) -> np.ndarray:
+    solver = PlateSolver(params, cache_dir=cache_dir)
+    n = round(t_end / params.dt)
+    _, outs = solver.run(solver.initial_state(alpha=ALPHA), n)
+    return np.array([(o.t, o.c_L) for o in outs])
+
+
+def lift_at(run: np.ndarray, t: float) -> float:
+    return float(np.interp(t, run[:, 0], run[:, 1]))
+
+
+@pytest.fixture(scope="module")
+def paper_run(cache_dir):
+    return impulsive_lift(SolverParams(), 0.9, cache_dir)
+
+
+@pytest.mark.slow
+def test_impulsive_start_below_wagner(paper_run):
+    for t in (0.3, 0.6, 0.9):
+        cl, cw = lift_at(paper_run, t), 2 * np.pi * ALPHA * wagner(t)
+        deficit = 1.0 - cl / cw
+        print(f"t = {t}: c_L = {cl:.4f}, Wagner {cw:.4f}, {100 * deficit:.1f} % below")
+        assert 0.0 < deficit < 0.15
+
+
+@pytest.mark.slow
+def test_box_twice_as_large_agrees(paper_run, cache_dir):
+    big = impulsive_lift(SolverParams(xlim=(-2.5, 3.0), ylim=(-1.0, 1.0)), 0.8, cache_dir)
+    t = big[:, 0]
+    sel = (t >= 0.05) & (t <= 0.8 + 1e-9)
+    ref = np.interp(t[sel], paper_run[:, 0], paper_run[:, 1])
+    rel = np.max(np.abs(big[sel, 1] - ref) / np.abs(big[sel, 1]))
+    print(f"box 2×: max relative difference of c_L for t ≤ 0.8: {100 * rel:.2f} %")
+    assert rel < 0.02
+
+
+@pytest.mark.slow
+def test_grid_refinement_changes_lift_little(paper_run, cache_dir):
+    fine = impulsive_lift(SolverParams(dx=0.0075, dt=0.003, if_taps=15), 0.6, cache_dir)
+    a, b = lift_at(paper_run, 0.6), lift_at(fine, 0.6)
+    print(f"Δx/2: c_L(0.6) = {b:.4f} vs {a:.4f}: {100 * abs(b - a) / abs(a):.2f} %")
+    assert abs(b - a) < 0.05 * abs(a)
+
+
+@pytest.mark.slow
+def test_body_frame_matches_plate_moving_through_fixed_grid(cache_dir):
+    params = SolverParams()
+    n = round(0.3 / params.dt)
+    solver = PlateSolver(params, cache_dir=cache_dir)
+    _, outs = solver.run(solver.initial_state(), n, alpha_ddot=1.0)
+    body = np.array([(o.t, o.c_L, o.c_D, o.c_M) for o in outs])
+    ref = InertialPlate(params, alpha_ddot=1.0).run(n)
+    assert np.allclose(body[:, 0], ref[:, 0])
+    late = body[:, 0] >= 0.05
+    for col, name in ((1, "c_L"), (3, "c_M")):
+        err = np.max(np.abs(body[late, col] - ref[late, col])) / np.max(np.abs(ref[late, col]))
+        print(
+            f"ramp α̈ = 1: max |{name} body − {name} fixed grid| / max|{name}| = {100 * err:.2f} %"
+        )
+        assert err < 0.03
+
+
+@pytest.mark.slow
+def test_representative_episode_matches_the_paper_table(paper_solver):
+    pulses = [
+        PulseParams(-1.0, -0.125, 0.07, 0.07, t0, 0.02, 1.0, 3 * 0.125 / 0.35) for t0 in (0.5, 1.25)
+    ]
+    state = paper_solver.steady_state()
+    lifts = []
+    for _ in range(100):
+        for _ in range(5):
+            state, out = paper_solver.step(state, 0.0, pulses)
+        lifts.append(out.c_L)
+    total = np.sum(np.abs(lifts))
+    norm, ret = 0.03 * total, 100.0 - total / 0.2
+    print(f"representative episode, no control: ‖c_L‖₁ = {norm:.4f}, return = {ret:.2f}")
+    assert abs(norm - 0.247) < 0.005  # paper 0.247, independent implementation 0.2476
+    assert abs(ret - 58.8) < 1.0
