@@ -7,7 +7,6 @@ and the exact command that would produce them. Exits 0 on partial or no data.
 from __future__ import annotations
 
 import argparse
-import logging
 import sys
 import warnings
 from collections.abc import Sequence
@@ -22,7 +21,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
     args = parser.parse_args(argv)
-    logging.getLogger("fontTools").setLevel(logging.ERROR)  # PDF font subsetting chatter
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

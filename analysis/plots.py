@@ -174,7 +174,7 @@ def impulse_response(
 
 
 def plate(
-    alpha: float, ax: Axes | None = None, *, color: Any = "white", linewidth: float = 2.5
+    alpha: float, ax: Axes | None = None, *, color: Any = "white", linewidth: float = 1.6
 ) -> Axes:
     """The plate of chord 1 about the midchord at angle α (nose-up positive, clockwise):
     leading edge at (−½ cos α, ½ sin α), trailing edge at (½ cos α, −½ sin α)."""

@@ -15,6 +15,7 @@ on the role's experiment name and all its filters; for another experiment name N
 from __future__ import annotations
 
 import itertools
+import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -139,9 +140,15 @@ def save(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    for fmt in formats:
-        path = out / f"{stem}.{fmt}"
-        fig.savefig(path, dpi=150)
-        paths.append(path)
-    plt.close(fig)
+    fonts = logging.getLogger("fontTools")  # PDF font subsetting warns about font dates
+    level = fonts.level
+    fonts.setLevel(logging.ERROR)
+    try:
+        for fmt in formats:
+            path = out / f"{stem}.{fmt}"
+            fig.savefig(path, dpi=150)
+            paths.append(path)
+    finally:
+        fonts.setLevel(level)
+        plt.close(fig)
     return paths

@@ -175,7 +175,8 @@ def draw_episodes(data: RunData, select: Selector, out: Path, stem: str) -> list
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
             axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[label]} episode")
             axes[-1, j].set_xlabel(LABELS["t"])
-        axes[-1, -1].legend(loc="best", ncols=2)
+        handles, texts = axes[-1, 0].get_legend_handles_labels()
+        fig.legend(handles, texts, loc="outside upper center", ncols=len(texts))
         return save(fig, out, stem)
 
 
@@ -201,7 +202,8 @@ def draw_vorticity(data: RunData, select: Selector, out: Path, stem: str) -> lis
     if not columns:
         return []
     n_snap = max(len((rl if rl is not None else none)["t"]) for _, rl, none in columns)
-    white = [patheffects.withStroke(linewidth=3.5, foreground=BLACK)]
+    white = [patheffects.withStroke(linewidth=2.6, foreground=BLACK)]
+    filled = None
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
             n_snap,
@@ -218,13 +220,19 @@ def draw_vorticity(data: RunData, select: Selector, out: Path, stem: str) -> lis
                 ax = axes[i, j]
                 if rl is not None:
                     plots.vorticity(rl, i, ax, filled=True, plate_color=DARK_GREY)
+                    filled = ax.collections[-1] if ax.collections else filled
                 if none is not None:
                     k = int(abs(none["t"] - t).argmin())
                     plots.vorticity(none, k, ax, filled=False, plate_color="white")
                     ax.lines[-1].set_path_effects(white)
-                ax.text(0.01, 0.95, f"$t$ = {t:.2f}", transform=ax.transAxes, va="top")
+                box = {"facecolor": "white", "edgecolor": "none", "pad": 1.0}
+                ax.text(0.01, 0.95, f"$t = {t:.2f}$", transform=ax.transAxes, va="top", bbox=box)
             axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[label]} episode")
             axes[-1, j].set_xlabel(LABELS["x"])
         for ax in axes[:, 0]:
             ax.set_ylabel(LABELS["y"])
+        if filled is not None:
+            bar = fig.colorbar(filled, ax=axes, location="right", shrink=0.5, aspect=30)
+            bar.set_label(r"$\omega$ [$U/c$]")
+            bar.set_ticks(plots.VORTICITY_LEVELS)
         return save(fig, out, stem)

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
+from matplotlib.patches import ConnectionPatch
 
 from . import plots
 from .load import RunData
@@ -25,6 +26,7 @@ from .style import (
     OBS_COLORS,
     OBS_LABELS,
     PAPER_RC,
+    RED,
     TEXT_WIDTH,
     VIOLET,
     WAGNER_DISTURBANCE_LINESTYLES,
@@ -61,7 +63,9 @@ def draw_training_curves(data: RunData, select: Selector, out: Path, stem: str) 
         handles = {}
         for j, dist in enumerate(columns):
             rows = ev[ev["disturbance"] == dist]
-            for (obs, memory), cell in rows.groupby(["obs", "memory"], sort=True):
+            order = {o: i for i, o in enumerate(OBS_COLORS)}
+            cells = rows.groupby(["obs", "memory"], sort=True)
+            for (obs, memory), cell in sorted(cells, key=lambda g: (order.get(g[0][0], 9), g[0])):
                 color = OBS_COLORS.get(obs, BLACK)
                 ls = MEMORY_LINESTYLES.get(int(memory), "-.")
                 label = f"{OBS_LABELS.get(obs, obs)}, memory {int(memory)}"
@@ -116,13 +120,14 @@ def draw_boxplots(data: RunData, select: Selector, out: Path, stem: str) -> list
         ax.set_xticks(range(len(groups)), [g[0] for g in groups])
         ax.set_xlim(-0.6, len(groups) - 0.4)
         ax.set_ylabel(LABELS["return"])
-        ax.legend(
+        fig.legend(
             [
                 Line2D([], [], color=BLACK, linestyle=WAGNER_DISTURBANCE_LINESTYLES[d])
                 for d in labels
             ],
             [f"{d} episodes" for d in labels],
-            loc="lower left",
+            loc="outside upper center",
+            ncols=2,
         )
         return save(fig, out, stem)
 
@@ -182,7 +187,8 @@ def draw_episodes(data: RunData, select: Selector, out: Path, stem: str) -> list
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
             axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[dist]} disturbance")
             axes[-1, j].set_xlabel(LABELS["t"])
-        axes[-1, 0].legend(loc="best")
+        handles, texts = axes[-1, 0].get_legend_handles_labels()
+        fig.legend(handles, texts, loc="outside upper center", ncols=len(texts))
         return save(fig, out, stem)
 
 
@@ -214,7 +220,27 @@ def draw_impulse_response(data: RunData, select: Selector, out: Path, stem: str)
         )
         for ax, q in zip(axes, ("c_L", "alpha_ddot", "alpha_dot", "alpha"), strict=True):
             plots.impulse_response(ep, q, ax, t_max=t_max, highlight_k=k0 + 1)
-        axes[0].legend(loc="upper right")
-        axes[1].legend(loc="upper right")
+        _connect_delay(ep, k0 + 1, axes[0], axes[1])
+        handles = [h for ax in axes[:2] for h in ax.get_legend_handles_labels()[0]]
+        fig.legend(handles, [h.get_label() for h in handles], loc="outside upper center")
         axes[-1].set_xlabel(LABELS["t"])
         return save(fig, out, stem)
+
+
+def _connect_delay(ep: pd.DataFrame, k: int, lift_ax, action_ax) -> None:
+    """An arrow from the lift sample c_L,k−1 to the decision α̈_k that used it."""
+    if not 1 <= k < len(ep):
+        return
+    t, c_l, a = (ep[c].to_numpy(float) for c in ("t", "c_L", "alpha_ddot"))
+    arrow = ConnectionPatch(
+        (t[k - 1], c_l[k - 1]),
+        (t[k], a[k]),
+        "data",
+        "data",
+        axesA=lift_ax,
+        axesB=action_ax,
+        arrowstyle="->",
+        color=RED,
+        linewidth=0.8,
+    )
+    action_ax.figure.add_artist(arrow)

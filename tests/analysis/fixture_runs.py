@@ -43,8 +43,16 @@ def write_run(
     d.mkdir(parents=True, exist_ok=True)
     gain = float(agent.split("-")[1]) if agent.startswith("proportional-") else None
     cell = {
-        "name": name, "env": env, "disturbance": disturbance, "obs": obs, "memory": memory,
-        "agent": agent, "gain": gain, "fidelity": "paper", "scale": "paper", "seed": seed,
+        "name": name,
+        "env": env,
+        "disturbance": disturbance,
+        "obs": obs,
+        "memory": memory,
+        "agent": agent,
+        "gain": gain,
+        "fidelity": "paper",
+        "scale": "paper",
+        "seed": seed,
         "total_steps": 0 if agent != "td3" else N_CHECKPOINTS * 10_000,
         "eval_disturbances": list(eval_disturbances),
     }
@@ -81,27 +89,40 @@ def evaluations(obs, memory, seed, eval_disturbances, env="wagner") -> pd.DataFr
                 ret = curve_return(obs, memory, seed, j * 10_000, e) - 20.0 * ed_i
                 if env == "viscous":
                     ret = ret / 3.0 - 20.0
-                rows.append({
-                    "step": j * 10_000, "eval_disturbance": ed, "episode_seed": 1_000_000 + e,
-                    "return": ret, "length": min(200, 50 + 15 * j + e), "cl_l1": 0.1 / j,
-                    "alpha_ddot_l1": 1.0, "mean_abs_cl": 0.01 / j,
-                    "power_mean": 0.004 if env == "viscous" else "", "terminated": j < 5,
-                    "wall_time": 10.0 * j,
-                })
+                rows.append(
+                    {
+                        "step": j * 10_000,
+                        "eval_disturbance": ed,
+                        "episode_seed": 1_000_000 + e,
+                        "return": ret,
+                        "length": min(200, 50 + 15 * j + e),
+                        "cl_l1": 0.1 / j,
+                        "alpha_ddot_l1": 1.0,
+                        "mean_abs_cl": 0.01 / j,
+                        "power_mean": 0.004 if env == "viscous" else "",
+                        "terminated": j < 5,
+                        "wall_time": 10.0 * j,
+                    }
+                )
     return pd.DataFrame(rows)
 
 
 def episodes(values, env="wagner", cl=None, add=None, power=None) -> pd.DataFrame:
     values = np.asarray(values, float)
     n = len(values)
-    return pd.DataFrame({
-        "eval_disturbance": "x", "episode_seed": 2_000_000 + np.arange(n), "return": values,
-        "length": 200 if env == "wagner" else 100,
-        "cl_l1": cl if cl is not None else np.abs(200 - values) * 1e-3,
-        "alpha_ddot_l1": add if add is not None else 1.0, "mean_abs_cl": 0.01,
-        "power_mean": (power if power is not None else 0.004) if env == "viscous" else "",
-        "terminated": False,
-    })
+    return pd.DataFrame(
+        {
+            "eval_disturbance": "x",
+            "episode_seed": 2_000_000 + np.arange(n),
+            "return": values,
+            "length": 200 if env == "wagner" else 100,
+            "cl_l1": cl if cl is not None else np.abs(200 - values) * 1e-3,
+            "alpha_ddot_l1": add if add is not None else 1.0,
+            "mean_abs_cl": 0.01,
+            "power_mean": (power if power is not None else 0.004) if env == "viscous" else "",
+            "terminated": False,
+        }
+    )
 
 
 def wagner_series(kind: str, agent: str, quality: float, n_episodes: int = 1) -> pd.DataFrame:
@@ -122,10 +143,20 @@ def wagner_series(kind: str, agent: str, quality: float, n_episodes: int = 1) ->
         a_dd = np.clip(a_dd, -1, 1) * (agent != "none")
         a_dot = np.r_[0.0, np.cumsum(a_dd)[:-1]] * tau
         alpha = np.r_[0.0, np.cumsum(a_dot)[:-1]] * tau
-        frames.append(pd.DataFrame({
-            "seed": 2_000_000 + s, "k": k, "t": t, "h_ddot": h, "alpha_ddot": a_dd,
-            "alpha": alpha, "alpha_dot": a_dot, "c_L": c_l,
-        }))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "seed": 2_000_000 + s,
+                    "k": k,
+                    "t": t,
+                    "h_ddot": h,
+                    "alpha_ddot": a_dd,
+                    "alpha": alpha,
+                    "alpha_dot": a_dot,
+                    "c_L": c_l,
+                }
+            )
+        )
     return pd.concat(frames, ignore_index=True)
 
 
@@ -139,11 +170,20 @@ def viscous_series(label: str, gain: float) -> pd.DataFrame:
     a_dd = np.clip(a_dd, -10, 10) * (1 + 0.3 * (gain >= 1.0) * np.sin(40 * t))
     a_dot = np.r_[0.0, np.cumsum(a_dd)[:-1]] * tau
     alpha = np.r_[0.0, np.cumsum(a_dot)[:-1]] * tau
-    return pd.DataFrame({
-        "seed": 3_000_000, "k": k, "t": t, "alpha_ddot": a_dd, "alpha": alpha,
-        "alpha_dot": a_dot, "c_L": c_l, "c_D": 0.3 + 0.1 * c_l**2, "c_M": -0.1 * c_l,
-        "power": 2 * (-0.1 * c_l) * a_dot,
-    })
+    return pd.DataFrame(
+        {
+            "seed": 3_000_000,
+            "k": k,
+            "t": t,
+            "alpha_ddot": a_dd,
+            "alpha": alpha,
+            "alpha_dot": a_dot,
+            "c_L": c_l,
+            "c_D": 0.3 + 0.1 * c_l**2,
+            "c_M": -0.1 * c_l,
+            "power": 2 * (-0.1 * c_l) * a_dot,
+        }
+    )
 
 
 def vorticity(label: str, alpha_scale: float) -> dict[str, np.ndarray]:
@@ -175,8 +215,18 @@ def build_wagner(root: Path) -> None:
             for memory in (1, 2):
                 for seed in SEEDS:
                     ev = evaluations(obs, memory, seed, (dist,))
-                    write_run(root, "wagner_curves", "wagner", dist, obs, memory, "td3", seed, ev,
-                              eval_disturbances=(dist,))
+                    write_run(
+                        root,
+                        "wagner_curves",
+                        "wagner",
+                        dist,
+                        obs,
+                        memory,
+                        "td3",
+                        seed,
+                        ev,
+                        eval_disturbances=(dist,),
+                    )
     rng = np.random.default_rng(0)
     for agent in ("none", "lqg"):
         finals = {}
@@ -185,8 +235,7 @@ def build_wagner(root: Path) -> None:
             values = np.clip(level + 15 * rng.standard_normal(1000), None, 200)
             quality = 0.0 if agent == "none" else 0.6
             finals[label] = (episodes(values), wagner_series(label, agent, quality, 2), None)
-        write_run(root, "wagner_baselines", "wagner", "none", "no_wake", 1, agent, 0,
-                  finals=finals)
+        write_run(root, "wagner_baselines", "wagner", "none", "no_wake", 1, agent, 0, finals=finals)
     for train in ("smooth", "impulsive", "mixed"):
         for seed in SEEDS:
             finals = {}
@@ -194,10 +243,14 @@ def build_wagner(root: Path) -> None:
                 match = train in (label, "mixed")
                 level = 185.0 - 2.0 * seed - (0.0 if match else 40.0) - 5.0 * (train == "mixed")
                 values = np.clip(level + 5 * rng.standard_normal(100), None, 200)
-                finals[label] = (episodes(values), wagner_series(label, "td3", 0.9 - 0.02 * seed),
-                                 None)
-            write_run(root, "wagner_boxplots", "wagner", train, "full_wake", 2, "td3", seed,
-                      finals=finals)
+                finals[label] = (
+                    episodes(values),
+                    wagner_series(label, "td3", 0.9 - 0.02 * seed),
+                    None,
+                )
+            write_run(
+                root, "wagner_boxplots", "wagner", train, "full_wake", 2, "td3", seed, finals=finals
+            )
     finals = {"impulse": (episodes([190.0]), wagner_series("impulse", "lqg", 0.0), None)}
     write_run(root, "wagner_responses", "wagner", "none", "no_wake", 1, "lqg", 0, finals=finals)
 
@@ -206,10 +259,18 @@ def viscous_metrics(label: str, gain: float, seed: int | None) -> dict[str, floa
     """Deterministic-episode metrics: a baseline's by gain, an RL policy's by seed."""
     base = {"representative": (58.8, 0.247, 4.0), "extreme": (-77.2, 1.063, 100.0)}[label]
     if seed is None:
-        return {"return": base[0] + 10 * gain, "cl_l1": base[1] / (1 + gain),
-                "alpha_ddot_l1": 4.0 * gain, "power_mean": base[2] * 1e-3 * (gain > 0)}
-    return {"return": base[0] + 20 + seed, "cl_l1": base[1] / 3 + 0.001 * seed,
-            "alpha_ddot_l1": 3.5 + 0.1 * seed, "power_mean": base[2] * 1e-3 * (0.8 + 0.01 * seed)}
+        return {
+            "return": base[0] + 10 * gain,
+            "cl_l1": base[1] / (1 + gain),
+            "alpha_ddot_l1": 4.0 * gain,
+            "power_mean": base[2] * 1e-3 * (gain > 0),
+        }
+    return {
+        "return": base[0] + 20 + seed,
+        "cl_l1": base[1] / 3 + 0.001 * seed,
+        "alpha_ddot_l1": 3.5 + 0.1 * seed,
+        "power_mean": base[2] * 1e-3 * (0.8 + 0.01 * seed),
+    }
 
 
 def _viscous_finals(gain: float, seed: int | None, vort: bool, rng) -> dict:
@@ -221,12 +282,20 @@ def _viscous_finals(gain: float, seed: int | None, vort: bool, rng) -> dict:
         finals[label] = (episodes(values, "viscous", cl=np.abs(100 - values) * 4e-3), None, None)
     for label in ("representative", "extreme"):
         m = viscous_metrics(label, gain, seed)
-        ep = episodes([m["return"]], "viscous", cl=[m["cl_l1"]], add=[m["alpha_ddot_l1"]],
-                      power=[m["power_mean"]])
+        ep = episodes(
+            [m["return"]],
+            "viscous",
+            cl=[m["cl_l1"]],
+            add=[m["alpha_ddot_l1"]],
+            power=[m["power_mean"]],
+        )
         rl_gain = 0.6 if seed is not None else gain
         alpha_scale = 0.0 if (seed is None and gain == 0) else 0.15
-        finals[label] = (ep, viscous_series(label, rl_gain), vorticity(label, alpha_scale) if vort
-                         else None)
+        finals[label] = (
+            ep,
+            viscous_series(label, rl_gain),
+            vorticity(label, alpha_scale) if vort else None,
+        )
     return finals
 
 
@@ -239,12 +308,32 @@ def build_viscous(root: Path) -> None:
             for seed in SEEDS:
                 ev = evaluations(obs, 4, seed, evals, env="viscous")
                 finals = _viscous_finals(0.6, seed, seed < 3, rng) if dist == "two_pulses" else {}
-                write_run(root, "viscous_curves", "viscous", dist, obs, 4, "td3", seed, ev, finals,
-                          eval_disturbances=evals)
+                write_run(
+                    root,
+                    "viscous_curves",
+                    "viscous",
+                    dist,
+                    obs,
+                    4,
+                    "td3",
+                    seed,
+                    ev,
+                    finals,
+                    eval_disturbances=evals,
+                )
     for gain in (0.0, *P_GAINS):
         agent = "none" if gain == 0 else f"proportional-{gain}"
-        write_run(root, "viscous_baselines", "viscous", "two_pulses", "no_wake", 4, agent, 0,
-                  finals=_viscous_finals(gain, None, gain == 0, rng))
+        write_run(
+            root,
+            "viscous_baselines",
+            "viscous",
+            "two_pulses",
+            "no_wake",
+            4,
+            agent,
+            0,
+            finals=_viscous_finals(gain, None, gain == 0, rng),
+        )
 
 
 def build_demo(root: Path, name: str = "demo") -> None:
@@ -254,16 +343,33 @@ def build_demo(root: Path, name: str = "demo") -> None:
             ev = evaluations(obs, 2, seed, ("smooth",))
             ev = ev[ev["step"] <= 40_000]
             finals = {
-                label: (episodes(170.0 - seed + 5 * np.arange(20) % 7),
-                        wagner_series(label, "td3", 0.7), None)
+                label: (
+                    episodes(170.0 - seed + 5 * np.arange(20) % 7),
+                    wagner_series(label, "td3", 0.7),
+                    None,
+                )
                 for label in ("smooth", "impulsive")
             }
-            write_run(root, name, "wagner", "smooth", obs, 2, "td3", seed, ev, finals,
-                      eval_disturbances=("smooth",))
+            write_run(
+                root,
+                name,
+                "wagner",
+                "smooth",
+                obs,
+                2,
+                "td3",
+                seed,
+                ev,
+                finals,
+                eval_disturbances=("smooth",),
+            )
     for agent in ("none", "lqg"):
         finals = {
-            label: (episodes(np.linspace(50, 150, 30) + AGENT_LEVEL[agent] / 3),
-                    wagner_series(label, agent, 0.5 * (agent == "lqg")), None)
+            label: (
+                episodes(np.linspace(50, 150, 30) + AGENT_LEVEL[agent] / 3),
+                wagner_series(label, agent, 0.5 * (agent == "lqg")),
+                None,
+            )
             for label in ("smooth", "impulsive")
         }
         write_run(root, name, "wagner", "none", "no_wake", 1, agent, 0, finals=finals)
