@@ -1,0 +1,3 @@
+# The paper's LQG K(z) (env=wagner).
+name: lqg
+label: lqg

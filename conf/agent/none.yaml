@@ -1,0 +1,3 @@
+# No control: a = 0.
+name: none
+label: none

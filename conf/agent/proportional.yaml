@@ -1,0 +1,4 @@
+# a = -gain * (lift observation).
+name: proportional
+gain: 0.5
+label: proportional-${.gain}

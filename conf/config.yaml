@@ -1,0 +1,33 @@
+# Root config of `python -m sweep.launch`. Every value is typed by sweep.config.SweepConfig.
+# Defaults give the paper's setting: the Wagner env, TD3, paper budgets and fidelity.
+defaults:
+  - sweep_schema
+  - env: wagner
+  - disturbance: default_for_${env}
+  - obs: no_wake
+  - agent: td3
+  - scale: paper
+  - fidelity: paper
+  - launcher: local
+  - _self_
+  - optional experiment: null
+
+seed: 0
+memory: ${env.default_memory}
+name: default
+runs_dir: runs
+total_steps: ${env.steps.${scale.name}}
+torch_threads: 1
+keep_every: 100000
+progress: auto
+final_evals: []
+
+hydra:
+  run:
+    dir: ${runs_dir}/${name}/${env.name}__${disturbance.name}__${obs.name}__m${memory}__${agent.label}/seed_${seed}
+  sweep:
+    dir: ${runs_dir}/${name}
+    subdir: ${env.name}__${disturbance.name}__${obs.name}__m${memory}__${agent.label}/seed_${seed}
+  job:
+    chdir: false
+  output_subdir: .hydra

@@ -1,0 +1,3 @@
+# The default training disturbance of env=viscous.
+defaults:
+  - two_pulses

@@ -1,0 +1,3 @@
+name: impulse
+env: wagner
+eval: [impulse]

@@ -1,0 +1,3 @@
+name: impulsive
+env: wagner
+eval: [impulsive]

@@ -1,0 +1,3 @@
+name: none
+env: wagner
+eval: [none]

@@ -1,0 +1,3 @@
+name: one_pulse
+env: viscous
+eval: [one_pulse, two_pulses, three_pulses]

@@ -1,0 +1,3 @@
+name: representative
+env: viscous
+eval: [one_pulse, two_pulses, three_pulses]

@@ -1,0 +1,3 @@
+name: smooth
+env: wagner
+eval: [smooth]

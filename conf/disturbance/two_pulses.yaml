@@ -1,0 +1,3 @@
+name: two_pulses
+env: viscous
+eval: [one_pulse, two_pulses, three_pulses]

@@ -1,0 +1,96 @@
+"""The Hydra app: ``python -m sweep.launch [group=option ...] [-m seed=0-9]``.
+
+Each job trains (or, for a baseline agent, evaluates) one cell × seed into its run folder
+(docs/run-folder.md). ``seed=A-B`` means the inclusive range A…B: Hydra itself would read
+it as the string "A-B", so it is rewritten to ``seed=range(A,B+1)`` before Hydra parses
+the command line (lists such as ``seed=0-4,7`` expand to explicit values).
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import shlex
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from sweep.config import register
+from sweep.validation import ConfigError
+
+CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
+RANGE_KEYS = ("seed",)  # integer keys whose A-B values are ranges (never dates or paths)
+_RANGE = re.compile(r"^(\d+)-(\d+)$")
+
+log = logging.getLogger("sweep.launch")
+
+
+def expand_ranges(argv: list[str]) -> list[str]:
+    """Rewrite ``seed=A-B`` (and comma lists of ints and ranges) for Hydra."""
+    out = []
+    for arg in argv:
+        key, sep, value = arg.partition("=")
+        bare = key.lstrip("+~")
+        if not sep or bare not in RANGE_KEYS or "-" not in value or value.startswith("range("):
+            out.append(arg)
+            continue
+        items = []
+        for part in value.split(","):
+            m = _RANGE.match(part.strip())
+            if m:
+                a, b = int(m.group(1)), int(m.group(2))
+                if a > b:
+                    raise ConfigError(f"{bare} range {part!r} is empty: write {bare}=A-B with A ≤ B")
+                items.append((a, b))
+            elif part.strip().isdigit():
+                items.append((int(part), int(part)))
+            else:
+                raise ConfigError(
+                    f"malformed {bare} value {value!r}: expected {bare}=A-B (inclusive integer "
+                    f"range, A ≤ B), e.g. {bare}=0-9, or a comma list such as {bare}=0-4,7"
+                )
+        if len(items) == 1:
+            out.append(f"{key}=range({items[0][0]},{items[0][1] + 1})")
+        else:
+            vals = [str(v) for a, b in items for v in range(a, b + 1)]
+            out.append(f"{key}={','.join(vals)}")
+    return out
+
+
+register()
+
+
+@hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
+def main(cfg: DictConfig) -> float | None:
+    from sweep.config import SweepConfig
+    from sweep.training.run import run_cell
+
+    obj: SweepConfig = OmegaConf.to_object(cfg)
+    out = HydraConfig.get().runtime.output_dir
+    command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    status = run_cell(obj, out, command)
+    return status.get("steps")
+
+
+def hoist_multirun(argv: list[str]) -> list[str]:
+    """Put ``-m``/``--multirun`` first: the card's ``env=viscous obs=pressure -m seed=0-9``
+    would otherwise split Hydra's positional overrides and fail in argparse."""
+    flags = [a for a in argv if a in ("-m", "--multirun")]
+    return flags[:1] + [a for a in argv if a not in ("-m", "--multirun")]
+
+
+def cli(argv: list[str] | None = None) -> None:
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        sys.argv = [sys.argv[0], *hoist_multirun(expand_ranges(argv))]
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
+    main()
+
+
+if __name__ == "__main__":
+    cli()
