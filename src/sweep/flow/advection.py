@@ -19,14 +19,22 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import jit
 from .grid import Grid
 
 
 class Advection:
     """Planned N(ω, ψ; α, α̇) on a node grid, with preallocated work arrays."""
 
-    def __init__(self, grid: Grid, dtype=np.float64):
+    def __init__(self, grid: Grid, dtype=np.float64, use_jit: bool | None = None):
         self.grid = grid
+        self.use_jit = jit.HAVE_NUMBA if use_jit is None else use_jit
+        if self.use_jit:
+            jit.warm_up()
+        self.xs = grid.x.astype(dtype)
+        self.ys = grid.y.astype(dtype)
+        self.ux = np.zeros((grid.nx - 1, grid.ny), dtype)
+        self.vy = np.zeros((grid.nx, grid.ny - 1), dtype)
         nx, ny = grid.shape
         self.inv2dx = 0.5 / grid.dx
         self.invdx = 1.0 / grid.dx
@@ -53,6 +61,11 @@ class Advection:
 
         The CFL number is this value times Δt.
         """
+        if self.use_jit:
+            return jit.advect(
+                omega, psi, np.cos(alpha), np.sin(alpha), alpha_dot, self.xs, self.ys,
+                self.inv2dx, self.invdx, self.ux, self.vy, out, want_cfl,
+            )  # fmt: skip
         uc, vc, fx, fy, tx, ty = self.uc, self.vc, self.fx, self.fy, self.tmpx, self.tmpy
         # node-centred u_ψ = ∂ψ/∂y (rows j = 1..ny−2), v_ψ = −∂ψ/∂x (columns i = 1..nx−2)
         np.subtract(psi[:, 2:], psi[:, :-2], out=uc)
