@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
+from analysis.load import RunData, load_all
 
-import fixture_runs  # noqa: E402
-
-from analysis.load import RunData, load_all  # noqa: E402
+from . import fixture_runs
 
 
 @pytest.fixture(scope="session")
