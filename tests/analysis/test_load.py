@@ -16,13 +16,32 @@ from . import fixture_runs as fx
 DOC = Path(__file__).resolve().parents[2] / "docs" / "run-folder.md"
 
 DOCUMENTED_CELL_KEYS = [
-    "name", "env", "disturbance", "obs", "memory", "agent", "gain", "fidelity", "scale",
-    "seed", "total_steps", "eval_disturbances",
-]  # fmt: skip
+    "name",
+    "env",
+    "disturbance",
+    "obs",
+    "memory",
+    "agent",
+    "gain",
+    "fidelity",
+    "scale",
+    "seed",
+    "total_steps",
+    "eval_disturbances",
+]
 DOCUMENTED_EVALUATION_COLUMNS = [
-    "step", "eval_disturbance", "episode_seed", "return", "length", "cl_l1", "alpha_ddot_l1",
-    "mean_abs_cl", "power_mean", "terminated", "wall_time",
-]  # fmt: skip
+    "step",
+    "eval_disturbance",
+    "episode_seed",
+    "return",
+    "length",
+    "cl_l1",
+    "alpha_ddot_l1",
+    "mean_abs_cl",
+    "power_mean",
+    "terminated",
+    "wall_time",
+]
 
 
 def _doc_table(section: str) -> list[str]:
@@ -54,10 +73,13 @@ def test_evaluations_frame(run_data):
     assert ev["terminated"].dtype == bool
     assert ev.loc[ev["env"] == "wagner", "power_mean"].isna().all()
     row = curves[
-        (curves["obs"] == "pressure") & (curves["memory"] == 2) & (curves["seed"] == 3)
-        & (curves["step"] == 50_000) & (curves["episode_seed"] == 1_000_004)
+        (curves["obs"] == "pressure")
+        & (curves["memory"] == 2)
+        & (curves["seed"] == 3)
+        & (curves["step"] == 50_000)
+        & (curves["episode_seed"] == 1_000_004)
         & (curves["disturbance"] == "smooth")
-    ]  # fmt: skip
+    ]
     assert len(row) == 1
     assert row["return"].iloc[0] == pytest.approx(fx.curve_return("pressure", 2, 3, 50_000, 4))
     assert row["cell"].iloc[0] == "wagner__smooth__pressure__m2__td3"
@@ -79,22 +101,43 @@ def test_episodes_and_series_frames(run_data):
 
 
 def test_config_cell_wins_and_path_is_the_fallback(tmp_path):
-    d = fx.write_run(tmp_path, "x", "wagner", "smooth", "pressure", 2, "td3", 7,
-                     fx.evaluations("pressure", 2, 7, ("smooth",)))  # fmt: skip
+    d = fx.write_run(
+        tmp_path,
+        "x",
+        "wagner",
+        "smooth",
+        "pressure",
+        2,
+        "td3",
+        7,
+        fx.evaluations("pressure", 2, 7, ("smooth",)),
+    )
     (d.parent.parent.parent / "y").mkdir()
     cell = load.read_cell(d)
     assert cell["fidelity"] == "paper" and cell["total_steps"] == 120_000
     (d / "config.yaml").unlink()
     cell = load.read_cell(d)
     assert (cell["name"], cell["env"], cell["disturbance"], cell["obs"]) == (
-        "x", "wagner", "smooth", "pressure",
-    )  # fmt: skip
+        "x",
+        "wagner",
+        "smooth",
+        "pressure",
+    )
     assert (cell["memory"], cell["agent"], cell["seed"], cell["fidelity"]) == (2, "td3", 7, None)
 
 
 def test_partial_and_broken_files_are_skipped(tmp_path):
-    d = fx.write_run(tmp_path, "x", "wagner", "smooth", "no_wake", 1, "td3", 0,
-                     fx.evaluations("no_wake", 1, 0, ("smooth",)))  # fmt: skip
+    d = fx.write_run(
+        tmp_path,
+        "x",
+        "wagner",
+        "smooth",
+        "no_wake",
+        1,
+        "td3",
+        0,
+        fx.evaluations("no_wake", 1, 0, ("smooth",)),
+    )
     empty = fx.write_run(tmp_path, "x", "wagner", "smooth", "no_wake", 1, "td3", 1)
     (empty / "evaluations.csv").write_text("")
     (empty / "final" / "smooth").mkdir(parents=True)
@@ -109,8 +152,9 @@ def test_partial_and_broken_files_are_skipped(tmp_path):
 
 
 def test_vorticity(run_tree):
-    run = fx.run_dir(run_tree, "viscous_baselines", "viscous", "two_pulses", "no_wake", 4,
-                     "none", 0)  # fmt: skip
+    run = fx.run_dir(
+        run_tree, "viscous_baselines", "viscous", "two_pulses", "no_wake", 4, "none", 0
+    )
     v = load.load_vorticity(run, "extreme")
     assert v["omega"].shape == (len(v["t"]), len(v["y"]), len(v["x"]))
     assert np.array_equal(v["alpha"], np.zeros(4))

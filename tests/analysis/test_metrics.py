@@ -41,16 +41,25 @@ def test_moving_average_width_10():
 
 def test_training_curve_on_fixture(run_data):
     ev = run_data.evaluations
-    cell = ev[(ev["name"] == "wagner_curves") & (ev["disturbance"] == "impulsive")
-              & (ev["obs"] == "full_wake") & (ev["memory"] == 1)]  # fmt: skip
+    cell = ev[
+        (ev["name"] == "wagner_curves")
+        & (ev["disturbance"] == "impulsive")
+        & (ev["obs"] == "full_wake")
+        & (ev["memory"] == 1)
+    ]
     curve = metrics.training_curve(cell, value="return", window=10)
     steps = np.arange(1, fx.N_CHECKPOINTS + 1) * 10_000
     assert curve["step"].tolist() == steps.tolist()
     # by hand: per-seed mean over episodes e = 0..9, then mean and std over seeds 0..9
     per_seed = np.array(
-        [[np.mean([fx.curve_return("full_wake", 1, s, st, e) for e in range(10)])
-          for s in range(10)] for st in steps]
-    )  # fmt: skip
+        [
+            [
+                np.mean([fx.curve_return("full_wake", 1, s, st, e) for e in range(10)])
+                for s in range(10)
+            ]
+            for st in steps
+        ]
+    )
     mean, std = per_seed.mean(axis=1), per_seed.std(axis=1)
     assert curve["mean"].to_numpy() == pytest.approx(mean)
     assert curve["std"].to_numpy() == pytest.approx(std)
@@ -92,8 +101,9 @@ def test_iqm_confidence_interval():
 
 
 def test_best_seed_last_checkpoint_seed_ranges():
-    ep = pd.DataFrame({"run": ["a", "a", "b", "b"], "seed": [0, 0, 1, 1],
-                       "return": [10.0, 30.0, 25.0, 26.0]})  # fmt: skip
+    ep = pd.DataFrame(
+        {"run": ["a", "a", "b", "b"], "seed": [0, 0, 1, 1], "return": [10.0, 30.0, 25.0, 26.0]}
+    )
     assert metrics.best_seed(ep) == ("b", 1)  # mean 25.5 > 20
     assert metrics.best_seed(ep.iloc[:0]) is None
     ev = pd.DataFrame({"run": ["a", "a", "b"], "step": [1, 2, 1], "return": [0, 1, 2]})

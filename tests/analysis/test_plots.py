@@ -40,8 +40,9 @@ def test_boxplot_whiskers_are_min_and_max():
 
 
 def test_training_curve_band_is_mean_plus_minus_std():
-    curve = pd.DataFrame({"step": [1, 2, 3], "mean_smooth": [1.0, 2.0, 3.0],
-                          "std_smooth": [0.5, 0.5, 1.0]})  # fmt: skip
+    curve = pd.DataFrame(
+        {"step": [1, 2, 3], "mean_smooth": [1.0, 2.0, 3.0], "std_smooth": [0.5, 0.5, 1.0]}
+    )
     _, ax0 = plt.subplots()
     ax = plots.training_curve(curve, ax0, color=style.BLUE)
     assert ax is ax0
@@ -52,8 +53,17 @@ def test_training_curve_band_is_mean_plus_minus_std():
 
 def _series(n=8):
     k = np.arange(n)
-    return pd.DataFrame({"k": k, "t": 0.1 * k, "c_L": np.sin(k), "alpha_ddot": np.cos(k),
-                         "alpha": k * 0.0, "alpha_dot": k * 1.0, "h_ddot": 1.0 * (k == 2)})  # fmt: skip
+    return pd.DataFrame(
+        {
+            "k": k,
+            "t": 0.1 * k,
+            "c_L": np.sin(k),
+            "alpha_ddot": np.cos(k),
+            "alpha": k * 0.0,
+            "alpha_dot": k * 1.0,
+            "h_ddot": 1.0 * (k == 2),
+        }
+    )
 
 
 def test_impulse_response_marks_decisions_and_delayed_lift():
@@ -89,8 +99,12 @@ def test_plate_nose_up_is_clockwise():
 def test_vorticity_levels_and_lines():
     x, y = np.linspace(-1, 1, 30), np.linspace(-0.5, 0.5, 20)
     X, Y = np.meshgrid(x, y)
-    snap = {"x": x, "y": y, "omega": (50 * np.exp(-(X**2 + Y**2) / 0.05))[None],
-            "alpha": np.array([0.1])}  # fmt: skip
+    snap = {
+        "x": x,
+        "y": y,
+        "omega": (50 * np.exp(-(X**2 + Y**2) / 0.05))[None],
+        "alpha": np.array([0.1]),
+    }
     ax = plots.vorticity(snap, 0, filled=True)
     assert list(ax.collections[0].levels) == list(plots.VORTICITY_LEVELS)
     ax = plots.vorticity(snap, 0, filled=False)
@@ -105,8 +119,11 @@ def test_step_response_axes():
 
 
 def test_paper_colours():
-    assert style.OBS_COLORS == {"no_wake": (0, 0.7, 0), "pressure": (0, 0.5, 1),
-                                "full_wake": (0.5, 0, 0.5)}  # fmt: skip
+    assert style.OBS_COLORS == {
+        "no_wake": (0, 0.7, 0),
+        "pressure": (0, 0.5, 1),
+        "full_wake": (0.5, 0, 0.5),
+    }
     assert style.agent_style("none")["linestyle"] == "--"
     assert style.agent_style("proportional-0.25")["color"] == (1.0, 0.8, 0.0)
     assert style.agent_style("proportional-0.5")["color"] == (1.0, 0.6, 0.0)

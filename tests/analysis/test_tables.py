@@ -90,16 +90,25 @@ def test_summary_table(run_data):
     summary = tables.summary_table(run_data.evaluations)
     row = summary[(summary["name"] == "demo") & (summary["obs"] == "pressure")].iloc[0]
     # last checkpoint of the demo: 40 000 steps; per-seed mean over 10 episodes
-    per_seed = [np.mean([fx.curve_return("pressure", 2, s, 40_000, e) for e in range(10)])
-                for s in (0, 1)]  # fmt: skip
+    per_seed = [
+        np.mean([fx.curve_return("pressure", 2, s, 40_000, e) for e in range(10)]) for s in (0, 1)
+    ]
     assert row["steps"] == "40000" and row["n_seeds"] == 2
     assert row["mean"] == pytest.approx(np.mean(per_seed))
     assert row["std"] == pytest.approx(np.std(per_seed))
     assert row["iqm"] == pytest.approx(np.mean(per_seed))  # ⌊2/4⌋ = 0 values trimmed
-    full = summary[(summary["name"] == "wagner_curves") & (summary["obs"] == "no_wake")
-                   & (summary["memory"] == 1) & (summary["disturbance"] == "smooth")].iloc[0]  # fmt: skip
-    per_seed = np.sort([np.mean([fx.curve_return("no_wake", 1, s, 120_000, e)
-                                 for e in range(10)]) for s in range(10)])  # fmt: skip
+    full = summary[
+        (summary["name"] == "wagner_curves")
+        & (summary["obs"] == "no_wake")
+        & (summary["memory"] == 1)
+        & (summary["disturbance"] == "smooth")
+    ].iloc[0]
+    per_seed = np.sort(
+        [
+            np.mean([fx.curve_return("no_wake", 1, s, 120_000, e) for e in range(10)])
+            for s in range(10)
+        ]
+    )
     assert full["iqm"] == pytest.approx(per_seed[2:8].mean())
     assert full["iqm_low"] <= full["iqm"] <= full["iqm_high"]
     text = tables.summary_text(summary)
