@@ -1,0 +1,97 @@
+"""The figure registry: every figure drawn from a complete tree, missing cells reported with
+their commands, non-canonical experiments (the demo) drawn under their own prefix."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+from PIL import Image
+
+from analysis import figures, registry
+from analysis.load import load_all
+
+from . import fixture_runs as fx
+
+TABLES = {"viscous_table": ("md", "tex", "csv")}
+
+
+@pytest.fixture(scope="module")
+def drawn(run_data, tmp_path_factory):
+    out = tmp_path_factory.mktemp("figures")
+    return out, figures.make_all(run_data, out)
+
+
+def test_every_figure_and_table_from_a_complete_tree(drawn):
+    out, results = drawn
+    canonical = {r.figure: r for r in results if r.experiment is None}
+    assert set(canonical) == {f.name for f in figures.FIGURES} | {"summary"}
+    for name, result in canonical.items():
+        assert result.missing == [], name
+        exts = TABLES.get(name, ("md", "csv") if name == "summary" else ("png", "pdf"))
+        assert sorted(p.name for p in result.files) == sorted(f"{name}.{e}" for e in exts)
+        assert all(p.stat().st_size > 1000 for p in result.files)
+    dpi = Image.open(out / "wagner_boxplots.png").info["dpi"]
+    assert dpi == pytest.approx((150, 150), abs=0.5)
+
+
+def test_demo_experiment_drawn_under_its_prefix(drawn):
+    out, results = drawn
+    demo = {r.figure for r in results if r.experiment == "demo"}
+    assert demo == {"wagner_training_curves", "wagner_boxplots", "wagner_episodes"}
+    assert (out / "demo_wagner_training_curves.png").exists()
+    assert (out / "demo_wagner_boxplots.pdf").exists()
+    assert not (out / "demo_viscous_boxplots.png").exists()  # no viscous cells in the demo
+
+
+def test_missing_cells_and_commands(run_tree, tmp_path):
+    tree = tmp_path / "runs"
+    shutil.copytree(run_tree / "wagner_curves", tree / "wagner_curves")
+    shutil.copytree(run_tree / "wagner_boxplots", tree / "wagner_boxplots")
+    shutil.rmtree(fx.run_dir(tree, "wagner_curves", "wagner", "smooth", "pressure", 2, "td3", 4))
+    shutil.rmtree(fx.run_dir(tree, "wagner_curves", "wagner", "smooth", "pressure", 2, "td3", 5))
+    (fx.run_dir(tree, "wagner_boxplots", "wagner", "mixed", "full_wake", 2, "td3", 9)
+     / "final" / "impulsive" / "episodes.csv").unlink()  # fmt: skip
+    data = load_all(tree)
+    spec = {f.name: f for f in figures.FIGURES}
+    gaps = registry.missing(spec["wagner_training_curves"].needs, data)
+    assert [text for _, text in gaps] == [
+        "wagner_curves: env=wagner agent=td3 disturbance=smooth obs=pressure memory=2: "
+        "seeds 4-5 (evaluations.csv)"
+    ]
+    assert gaps[0][0].command == "python -m sweep.launch experiment=wagner_curves -m seed=0-9"
+    lines, commands = figures._summarize(spec["wagner_boxplots"].needs, data)
+    assert lines == [
+        "wagner_baselines: env=wagner agent=none: any seed "
+        "(final/smooth/episodes.csv, final/impulsive/episodes.csv)",
+        "wagner_baselines: env=wagner agent=lqg: any seed "
+        "(final/smooth/episodes.csv, final/impulsive/episodes.csv)",
+        "wagner_boxplots: env=wagner agent=td3 disturbance=mixed obs=full_wake memory=2: "
+        "seeds 9 (final/smooth/episodes.csv, final/impulsive/episodes.csv)",
+    ]
+    assert commands == [
+        "python -m sweep.launch experiment=wagner_baselines -m",
+        "python -m sweep.launch experiment=wagner_boxplots -m seed=0-9",
+    ]
+    lines, _ = figures._summarize(spec["viscous_training_curves"].needs, data)
+    assert lines == [
+        "viscous_curves: env=viscous agent=td3 disturbance∈{one_pulse,two_pulses} "
+        "obs∈{no_wake,pressure} memory=4 (4 cells): seeds 0-9 (evaluations.csv)"
+    ]
+
+
+def test_selector_canonical_and_relaxed(run_data):
+    spec = {f.name: f for f in figures.FIGURES}["wagner_boxplots"]
+    canonical = registry.Selector(spec.roles)(run_data.episodes, "rl")
+    assert set(canonical["name"]) == {"wagner_boxplots"} and set(canonical["obs"]) == {"full_wake"}
+    demo = registry.Selector(spec.roles, "demo")(run_data.episodes, "rl", ["smooth"])
+    assert set(demo["obs"]) == {"no_wake", "pressure"} and set(demo["label"]) == {"smooth"}
+    baseline = registry.Selector(spec.roles, "demo")(run_data.episodes, "lqg")
+    assert set(baseline["agent"]) == {"lqg"} and set(baseline["name"]) == {"demo"}
+
+
+def test_canonical_names_are_the_launcher_experiments():
+    assert figures.CANONICAL_NAMES == {
+        "wagner_curves", "wagner_baselines", "wagner_boxplots", "wagner_responses",
+        "viscous_curves", "viscous_baselines",
+    }  # fmt: skip
