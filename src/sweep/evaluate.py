@@ -90,8 +90,14 @@ def final_evaluate(
         spec["record_vorticity"] = True
     t0 = time.perf_counter()
     records, all_series = evaluate(controller, spec, seeds, terminate_on_lift, series)
-    rows = [{**{k: v for k, v in r.items() if k != "seed"}, "episode_seed": r["seed"],
-             "eval_disturbance": disturbance} for r in records]
+    rows = [
+        {
+            **{k: v for k, v in r.items() if k != "seed"},
+            "episode_seed": r["seed"],
+            "eval_disturbance": disturbance,
+        }
+        for r in records
+    ]
     atomic_write_text(out / "episodes.csv", csv_text(EPISODE_COLUMNS, rows, header=True))
     long_rows, cols = [], ["seed", "k"]
     for seed, s in zip(seeds, all_series, strict=False):
@@ -134,8 +140,9 @@ def parse_args(argv: list[str]) -> EvaluateArgs:
     for arg in argv:
         key, sep, value = arg.partition("=")
         if not sep or key not in fields:
-            raise ConfigError(f"bad argument {arg!r}; expected key=value with key in: "
-                              + ", ".join(fields))
+            raise ConfigError(
+                f"bad argument {arg!r}; expected key=value with key in: " + ", ".join(fields)
+            )
         typ = fields[key].type
         if typ in ("int", int):
             values[key] = int(value)
@@ -160,8 +167,16 @@ def main(argv: list[str] | None = None) -> int:
         for folder in folders:
             cfg = load_run_config(RunDir(folder))
             dist = args.disturbance or cfg.disturbance.name
-            out = final_evaluate(folder, dist, args.episodes, args.series, args.terminate_on_lift,
-                                 args.vorticity, args.seed_base, args.checkpoint)
+            out = final_evaluate(
+                folder,
+                dist,
+                args.episodes,
+                args.series,
+                args.terminate_on_lift,
+                args.vorticity,
+                args.seed_base,
+                args.checkpoint,
+            )
             print(f"wrote {out}/episodes.csv ({args.episodes} episodes on {dist})")
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

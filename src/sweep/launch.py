@@ -43,7 +43,9 @@ def expand_ranges(argv: list[str]) -> list[str]:
             if m:
                 a, b = int(m.group(1)), int(m.group(2))
                 if a > b:
-                    raise ConfigError(f"{bare} range {part!r} is empty: write {bare}=A-B with A ≤ B")
+                    raise ConfigError(
+                        f"{bare} range {part!r} is empty: write {bare}=A-B with A ≤ B"
+                    )
                 items.append((a, b))
             elif part.strip().isdigit():
                 items.append((int(part), int(part)))

@@ -124,8 +124,9 @@ class ProgressCallback(BaseCallback):
     """A tqdm bar (steps, steps/s, ETA, last evaluation return) on a terminal; plain log
     lines every ``interval`` seconds otherwise (``mode``: auto | bar | log | off)."""
 
-    def __init__(self, total: int, start: int, label: str, mode: str = "auto",
-                 interval: float = 60.0) -> None:
+    def __init__(
+        self, total: int, start: int, label: str, mode: str = "auto", interval: float = 60.0
+    ) -> None:
         super().__init__()
         self.total, self.start, self.label, self.interval = total, start, label, interval
         if mode == "auto":
@@ -141,8 +142,12 @@ class ProgressCallback(BaseCallback):
             from tqdm.auto import tqdm
 
             self.bar = tqdm(
-                total=self.total, initial=self.start, unit="step", desc=self.label,
-                dynamic_ncols=True, smoothing=0.05,
+                total=self.total,
+                initial=self.start,
+                unit="step",
+                desc=self.label,
+                dynamic_ncols=True,
+                smoothing=0.05,
             )
 
     def set_eval(self, step: int, rows: list[dict]) -> None:
@@ -163,7 +168,11 @@ class ProgressCallback(BaseCallback):
                 eta = (self.total - self.num_timesteps) / max(rate, 1e-9)
                 log.info(
                     "%s %d/%d steps, %.0f steps/s, ETA %.0f s, last eval return %s",
-                    self.label, self.num_timesteps, self.total, rate, eta,
+                    self.label,
+                    self.num_timesteps,
+                    self.total,
+                    rate,
+                    eta,
                     "-" if self.last_eval is None else f"{self.last_eval:.2f}",
                 )
                 self._t_last = now

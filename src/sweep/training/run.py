@@ -52,13 +52,22 @@ def checkpoint_rows(cfg: SweepConfig, controller, step: int, clock: Clock) -> li
         wall = round(clock(), 3)
         for r in recs:
             row = {k: v for k, v in r.items() if k != "seed"}
-            rows.append({**row, "step": step, "eval_disturbance": dist,
-                         "episode_seed": r["seed"], "wall_time": wall})
+            rows.append(
+                {
+                    **row,
+                    "step": step,
+                    "eval_disturbance": dist,
+                    "episode_seed": r["seed"],
+                    "wall_time": wall,
+                }
+            )
     return rows
 
 
 def write_config(run: RunDir, cfg: SweepConfig, command: str) -> None:
-    node = OmegaConf.create({"cell": cell(cfg), **OmegaConf.to_container(OmegaConf.structured(cfg))})
+    node = OmegaConf.create(
+        {"cell": cell(cfg), **OmegaConf.to_container(OmegaConf.structured(cfg))}
+    )
     text = OmegaConf.to_yaml(node)
     atomic_write_text(run.config, text)
     if not run.command.exists():
@@ -100,19 +109,35 @@ def run_cell(cfg: SweepConfig, out_dir: str | os.PathLike, command: str = "") ->
         from sweep.evaluate import final_evaluate
 
         for fe in cfg.final_evals:
-            final_evaluate(run.path, fe.disturbance, fe.episodes, series=fe.series,
-                           terminate_on_lift=fe.terminate_on_lift, vorticity=fe.vorticity,
-                           seed_base=cfg.final_seed_base, skip_existing=True)
+            final_evaluate(
+                run.path,
+                fe.disturbance,
+                fe.episodes,
+                series=fe.series,
+                terminate_on_lift=fe.terminate_on_lift,
+                vorticity=fe.vorticity,
+                seed_base=cfg.final_seed_base,
+                skip_existing=True,
+            )
     return status
 
 
 def _baseline(cfg: SweepConfig, run: RunDir) -> dict[str, Any]:
     clock = Clock()
-    run.write_status(state="running", steps=0, total_steps=0, wall_time=0.0)
+    run.write_status(
+        state="running",
+        steps=0,
+        total_steps=0,
+        wall_time=0.0,
+        pid=os.getpid(),
+        launched_unix=time.time(),
+    )
     truncate_rows(run.evaluations, EVAL_COLUMNS, lambda r: False)
     rows = checkpoint_rows(cfg, baseline_controller(cfg), 0, clock)
     append_rows(run.evaluations, EVAL_COLUMNS, rows)
-    return run.write_status(state="done", steps=0, wall_time=round(clock(), 3))
+    return run.write_status(
+        state="done", steps=0, wall_time=round(clock(), 3), finished_unix=time.time()
+    )
 
 
 def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str, Any]:
@@ -136,8 +161,16 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
         model.load_replay_buffer(run.replay_buffer)
         model.set_random_seed(cfg.seed + latest)  # a fresh, reproducible stream after resume
         start = latest
-    run.write_status(state="running", steps=start, total_steps=total, wall_time=clock(),
-                     error=None, launches=int(status.get("launches", 0)) + 1)
+    run.write_status(
+        state="running",
+        steps=start,
+        total_steps=total,
+        wall_time=clock(),
+        error=None,
+        launches=int(status.get("launches", 0)) + 1,
+        pid=os.getpid(),
+        launched_unix=time.time(),
+    )
 
     def evaluate_model(m, step: int) -> list[dict]:
         return checkpoint_rows(cfg, PolicyController(m), step, clock)
@@ -151,28 +184,45 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
         progress.set_eval(step, rows)
         run.write_status(state="running", steps=step, wall_time=round(clock(), 3))
 
-    ckpt = CheckpointEvalCallback(run, cfg.scale.eval_every, total, evaluate_model, clock,
-                                  keep_every=cfg.keep_every, on_checkpoint=on_checkpoint)
+    ckpt = CheckpointEvalCallback(
+        run,
+        cfg.scale.eval_every,
+        total,
+        evaluate_model,
+        clock,
+        keep_every=cfg.keep_every,
+        on_checkpoint=on_checkpoint,
+    )
     if latest is not None and not any(int(r["step"]) == latest for r in read_csv(run.evaluations)):
         ckpt.init_callback(model)  # killed between checkpoint and its evaluation rows
         on_checkpoint(latest, _append(run, evaluate_model(model, latest)))
     t_start = time.perf_counter()
     try:
         if total > start:
-            model.learn(total - start, callback=[train_log, ckpt, progress],
-                        reset_num_timesteps=latest is None, progress_bar=False)
+            model.learn(
+                total - start,
+                callback=[train_log, ckpt, progress],
+                reset_num_timesteps=latest is None,
+                progress_bar=False,
+            )
     except BaseException as exc:
         train_log.flush()
         state = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
-        run.write_status(state=state, wall_time=round(clock(), 3),
-                         error=f"{type(exc).__name__}: {exc}")
+        run.write_status(
+            state=state, wall_time=round(clock(), 3), error=f"{type(exc).__name__}: {exc}"
+        )
         raise
     train_log.flush()
     model.save(run.model)
     rate = (model.num_timesteps - start) / max(time.perf_counter() - t_start, 1e-9)
     log.info("%s done: %d steps (%.0f steps/s this launch)", label, model.num_timesteps, rate)
-    return run.write_status(state="done", steps=int(model.num_timesteps),
-                            wall_time=round(clock(), 3), steps_per_s=round(rate, 1))
+    return run.write_status(
+        state="done",
+        steps=int(model.num_timesteps),
+        wall_time=round(clock(), 3),
+        steps_per_s=round(rate, 1),
+        finished_unix=time.time(),
+    )
 
 
 def _append(run: RunDir, rows: list[dict]) -> list[dict]:

@@ -107,7 +107,15 @@ def package_versions() -> dict[str, str]:
     from importlib.metadata import PackageNotFoundError, version
 
     out = {"python": platform.python_version()}
-    for name in ("sweep", "numpy", "scipy", "torch", "stable_baselines3", "gymnasium", "hydra-core"):
+    for name in (
+        "sweep",
+        "numpy",
+        "scipy",
+        "torch",
+        "stable_baselines3",
+        "gymnasium",
+        "hydra-core",
+    ):
         try:
             out[name] = version(name)
         except PackageNotFoundError:
