@@ -58,7 +58,9 @@ def _wagner_rl(sources: tuple[str, ...], trained: tuple[str, ...]) -> Need:
         "obs": ("full_wake",),
         "memory": (2,),
     }
-    return Need("rl", "wagner_boxplots", filters, sources, WAGNER_BOXPLOTS, SEEDS_0_9, _OBS_MEM)
+    return Need(
+        "rl", "wagner_boxplots", filters, sources, WAGNER_BOXPLOTS, seeds=SEEDS_0_9, relax=_OBS_MEM
+    )
 
 
 def _viscous_baselines(agents: tuple[str, ...], sources: tuple[str, ...]) -> Need:
@@ -74,7 +76,9 @@ def _viscous_rl(sources: tuple[str, ...], role: str = "rl", seeds=SEEDS_0_9) -> 
         "obs": ("no_wake", "pressure"),
         "memory": (4,),
     }
-    return Need(role, "viscous_curves", filters, sources, VISCOUS_CURVES, seeds, ("memory",))
+    return Need(
+        role, "viscous_curves", filters, sources, VISCOUS_CURVES, seeds=seeds, relax=("memory",)
+    )
 
 
 @dataclass(frozen=True)
@@ -111,8 +115,8 @@ FIGURES: tuple[FigureSpec, ...] = (
                 },
                 ("evaluations",),
                 WAGNER_CURVES,
-                SEEDS_0_9,
-                _OBS_MEM,
+                seeds=SEEDS_0_9,
+                relax=_OBS_MEM,
             ),
         ),
     ),
@@ -164,8 +168,8 @@ FIGURES: tuple[FigureSpec, ...] = (
                 },
                 ("evaluations",),
                 VISCOUS_CURVES,
-                SEEDS_0_9,
-                ("memory",),
+                seeds=SEEDS_0_9,
+                relax=("memory",),
             ),
         ),
     ),

@@ -84,7 +84,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Path, stem: str) 
         return save(fig, out, stem)
 
 
-def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
+def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple]]:
     groups = []
     several = rl[["obs", "memory"]].drop_duplicates().shape[0] > 1
     for dist in RL_TRAINING:
@@ -92,7 +92,7 @@ def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
             text = f"RL trained on\n{DISTURBANCE_LABELS[dist]}"
             if several:
                 text += f"\n({OBS_LABELS.get(obs, obs)}, m{int(memory)})"
-            groups.append((text, rows))
+            groups.append((text, rows, OBS_COLORS.get(obs, VIOLET)))
     return groups
 
 
@@ -106,7 +106,7 @@ def draw_boxplots(data: RunData, select: Selector, out: Path, stem: str) -> list
         if len(rows):
             groups.append((agent_label(agent), rows, agent_style(agent)["color"]))
     rl = select(data.episodes, "rl", labels)
-    groups += [(text, rows, VIOLET) for text, rows in _rl_groups(rl)]
+    groups += _rl_groups(rl)
     if not groups:
         return []
     with plt.rc_context(PAPER_RC):

@@ -95,3 +95,23 @@ def test_canonical_names_are_the_launcher_experiments():
         "wagner_curves", "wagner_baselines", "wagner_boxplots", "wagner_responses",
         "viscous_curves", "viscous_baselines",
     }  # fmt: skip
+
+
+def test_best_rl_policies_on_viscous_fixture(run_data):
+    from analysis import viscous_figures as vf
+    from analysis import wagner_figures as wf
+
+    spec = {f.name: f for f in figures.FIGURES}
+    select = registry.Selector(spec["viscous_episodes"].roles)
+    # returns rise with the seed (fixture): the best policy is seed 9 ...
+    best = wf.best_rl_series(run_data, select, "rl", "extreme")
+    assert set(best["seed"]) == {9} and set(best["label"]) == {"extreme"}
+    assert len(best) == 100
+    # ... but only seeds 0–2 saved vorticity: the best of those is seed 2
+    select = registry.Selector(spec["viscous_vorticity"].roles)
+    assert vf._best_vorticity_run(run_data, select, "representative").endswith("seed_2")
+    # Wagner: best RL seed trained on the episode's disturbance (fixture: seed 0 is best)
+    select = registry.Selector(spec["wagner_episodes"].roles)
+    best = wf.best_rl_series(run_data, select, "rl", "impulsive", train="impulsive")
+    assert set(best["cell"]) == {"wagner__impulsive__full_wake__m2__td3"}
+    assert set(best["seed"]) == {0}
