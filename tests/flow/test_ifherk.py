@@ -7,6 +7,7 @@ from dataclasses import replace
 import numpy as np
 
 from sweep.flow import PlateSolver, SolverParams
+from sweep.flow.ifherk import amplification, stability_limit
 
 
 def final_state(params: SolverParams, dt: float, start, t_span: float, alpha_ddot: float):
@@ -33,3 +34,21 @@ def test_second_order_in_time(small_solver, small_params):
     el = [abs(lifts[k] - lifts[k + 1]) for k in range(3)]
     assert el[0] / el[1] > 1.8 and el[1] / el[2] > 1.8, el
     print("omega ratios", ratios, "lift ratios", el[0] / el[1], el[1] / el[2])
+
+
+def test_inviscid_stability_limit_is_that_of_rk3():
+    # stability polynomial 1 + z + z²/2 + z³/6: |R(iy)| ≤ 1 exactly for |y| ≤ √3
+    assert abs(stability_limit(0.0) - np.sqrt(3.0)) < 1e-6
+    y = np.linspace(0.0, 3.0, 301)
+    r = np.abs(amplification(1j * y, np.zeros_like(y)))
+    assert np.all(r[y <= np.sqrt(3.0) - 1e-9] <= 1.0 + 1e-12)
+    assert np.all(r[y >= np.sqrt(3.0) + 1e-3] > 1.0)
+
+
+def test_viscous_factor_raises_the_limit_on_the_paper_grid():
+    b = (1.0 / 200.0) * 0.006 / 0.015**2
+    limit = stability_limit(b)
+    assert 2.0 < limit < 2.2
+    # a pure diffusion mode decays exactly like exp(hλ_d)
+    zd = np.array([-0.3, -1.0])
+    assert np.allclose(amplification(np.zeros(2, complex), zd), np.exp(zd), rtol=1e-14)

@@ -71,11 +71,21 @@ def test_pitch_rate_far_beyond_limit_raises(paper_solver):
     outs = []
     with pytest.raises(SolverDiverged) as info:
         for _ in range(200):
-            state, out = paper_solver.step(state, 200.0)  # α̇ passes 1.8 within 2 agent steps
+            state, out = paper_solver.step(state, 20.0)  # α̇ grows by 0.12 per step
             outs.append(out)
-    assert "CFL" in info.value.cause and info.value.t > 0.0
+    assert "CFL" in info.value.cause and "α̇" in info.value.cause and info.value.t > 0.0
     assert all(np.isfinite(o.c_L) for o in outs)
-    assert 1.8 < abs(outs[-1].alpha_dot) < 6.0
+    # raised just beyond the env's bound |α̇| < 1.8, where the corner CFL passes the limit
+    assert 1.8 < abs(outs[-1].alpha_dot) < 2.3
+
+
+def test_legitimate_pitch_rates_do_not_raise(paper_solver):
+    # the env's bounds |α̇| < 1.8, |α| < 60°: the worst corner CFL stays below the limit
+    assert paper_solver.cfl_limit > 2.0
+    for alpha in np.radians([0.0, 45.0, -45.0, 59.0]):
+        for rate in (1.79, -1.79):
+            assert paper_solver.kinematic_cfl(alpha, rate) < paper_solver.cfl_limit
+    assert paper_solver.kinematic_cfl(0.0, 3.0) > paper_solver.cfl_limit
 
 
 def test_non_finite_state_raises(paper_solver):

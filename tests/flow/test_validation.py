@@ -82,19 +82,49 @@ def test_body_frame_matches_plate_moving_through_fixed_grid(cache_dir):
         assert err < 0.03
 
 
+def no_control_episode(solver, pulses) -> float:
+    """Σ|c_L| over 100 agent steps (c_L after every 5th solver step) from the steady state."""
+    state = solver.steady_state()
+    lifts = []
+    for _ in range(100):
+        for _ in range(5):
+            state, out = solver.step(state, 0.0, pulses)
+        lifts.append(out.c_L)
+    return float(np.sum(np.abs(lifts)))
+
+
 @pytest.mark.slow
 def test_representative_episode_matches_the_paper_table(paper_solver):
     pulses = [
         PulseParams(-1.0, -0.125, 0.07, 0.07, t0, 0.02, 1.0, 3 * 0.125 / 0.35) for t0 in (0.5, 1.25)
     ]
-    state = paper_solver.steady_state()
-    lifts = []
-    for _ in range(100):
-        for _ in range(5):
-            state, out = paper_solver.step(state, 0.0, pulses)
-        lifts.append(out.c_L)
-    total = np.sum(np.abs(lifts))
+    total = no_control_episode(paper_solver, pulses)
     norm, ret = 0.03 * total, 100.0 - total / 0.2
     print(f"representative episode, no control: ‖c_L‖₁ = {norm:.4f}, return = {ret:.2f}")
     assert abs(norm - 0.247) < 0.005  # paper 0.247, independent implementation 0.2476
     assert abs(ret - 58.8) < 1.0
+
+
+@pytest.mark.slow
+def test_extreme_episode_runs_and_is_near_the_paper(paper_solver):
+    # three σ = 0.04 dipoles: their local CFL passes the linear limit briefly (≈ 1.45×)
+    pulses = [
+        PulseParams(-1.0, y0, 0.04, 0.04, t0, 0.02, 2.0, ay)
+        for t0, y0, ay in ((0.5, -0.25, 3.0), (0.8, 0.25, -3.0), (1.1, -0.25, 3.0))
+    ]
+    total = no_control_episode(paper_solver, pulses)
+    norm, ret = 0.03 * total, 100.0 - total / 0.2
+    print(f"extreme episode, no control: ‖c_L‖₁ = {norm:.4f}, return = {ret:.2f}")
+    # paper 1.063 / −77.2; independent implementation 1.247 / −107.8 (resolution-sensitive)
+    assert abs(norm - 1.063) < 0.3 * 1.063
+
+
+@pytest.mark.slow
+def test_steady_lift_at_ten_degrees(cache_dir):
+    params = SolverParams()
+    solver = PlateSolver(params, cache_dir=cache_dir)
+    _, outs = solver.run(solver.initial_state(alpha=ALPHA), round(10.0 / params.dt))
+    cl = np.array([o.c_L for o in outs[-round(1.0 / params.dt) :]])
+    print(f"α = 10°, t ∈ [9, 10]: mean c_L = {cl.mean():.4f} (range {np.ptp(cl):.1e})")
+    assert abs(cl.mean() - 0.72) < 0.02  # design notes: ≈ 0.72 in the paper box
+    assert np.ptp(cl) < 0.01  # steady

@@ -13,8 +13,12 @@ with E(τ) = exp(τA) the exact integrating factor, the s = 3 stages are (c̃₀
 ã₁₁ = ½; ã₂₁ = √3/3, ã₂₂ = (3 − √3)/3; ã₃₁ = (3 + √3)/6, ã₃₂ = −√3/3, ã₃₃ = (3 + √3)/6;
 c̃ = (½, 1, 1), so the stage factors are H₁ = H₂ = E(h/2), H₃ = I. Each stage's constraint
 gives z_i through a Schur complement B₂ H_i B₁ (two distinct ones, S_H and S₀). The
-scheme is second order; its stability polynomial is 1 + z + z²/2 + z³/6 (that of RK3),
-whose imaginary-axis limit √3 bounds the advective CFL number.
+scheme is second order; without viscosity its stability polynomial is 1 + z + z²/2 + z³/6
+(that of RK3), whose imaginary-axis limit √3 bounds the advective CFL number. The exact
+viscous factor damps the grid-scale modes and raises the limit (2.07 on the paper's grid,
+where νΔt/Δx² = 0.133): ``stability_limit`` computes it from the amplification factor of
+the scheme for central advection plus 5-point diffusion, over all 2-D Fourier modes and
+directions.
 
 The integrator only sees the roles of the system (``ConstrainedSystem``): the explicit
 term, the half-step factor, and the projection onto the constraint. The y_{k+1} sum is
@@ -34,6 +38,39 @@ A11 = 0.5
 A21, A22 = SQ3 / 3.0, (3.0 - SQ3) / 3.0
 A31, A32, A33 = (3.0 + SQ3) / 6.0, -SQ3 / 3.0, (3.0 + SQ3) / 6.0
 C_TILDE = (0.5, 1.0, 1.0)
+
+
+def amplification(za: np.ndarray, zd: np.ndarray) -> np.ndarray:
+    """Amplification factor of one step for y′ = (λ_a + λ_d) y, za = hλ_a, zd = hλ_d
+    (λ_d handled by the integrating factor, λ_a explicitly; no constraint)."""
+    half = np.exp(0.5 * zd)
+    a1 = half
+    w1 = half * za
+    y2 = a1 + A11 * w1
+    r2 = za * y2
+    y3 = half * (a1 + A21 * w1 + A22 * r2)
+    p = half * (a1 + A31 * w1 + A32 * r2)
+    return p + A33 * za * y3
+
+
+def stability_limit(b: float, n_theta: int = 97) -> float:
+    """Largest CFL number C = (|u| + |v|)Δt/Δx for which every Fourier mode of central
+    advection (any direction) plus 5-point diffusion with b = νΔt/Δx² is non-growing."""
+    theta = np.linspace(0.0, np.pi, n_theta)
+    tx, ty = np.meshgrid(theta, theta, indexing="ij")
+    zd = -2.0 * b * ((1.0 - np.cos(tx)) + (1.0 - np.cos(ty)))
+    best = np.inf
+    for share in np.linspace(0.0, 0.5, 11):
+        lo, hi = 0.0, 10.0
+        for _ in range(40):
+            c = 0.5 * (lo + hi)
+            za = -1j * c * (share * np.sin(tx) + (1.0 - share) * np.sin(ty))
+            if np.max(np.abs(amplification(za, zd))) <= 1.0 + 1e-12:
+                lo = c
+            else:
+                hi = c
+        best = min(best, lo)
+    return float(best)
 
 
 class ConstrainedSystem(Protocol):

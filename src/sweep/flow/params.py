@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -25,8 +24,9 @@ class SolverParams:
     grid). ddf: ``"roma"`` or ``"yang3"``. if_taps: taps of the 1-D integrating factor
     (odd). dtype: ``"float64"`` or ``"float32"`` for the grid fields. steady_t_end: length
     of the impulsive start that defines the cached α = 0 steady state. cfl_max: the
-    integrator's stability limit on (|û_x| + |û_y|)Δt/Δx (√3 for its RK3 stability
-    polynomial with central differences).
+    integrator's stability limit on (|û_x| + |û_y|)Δt/Δx; None computes it from the
+    scheme with the exact viscous factor (``ifherk.stability_limit``: √3 without viscosity,
+    2.07 on the paper's grid).
     """
 
     re: float = 200.0
@@ -40,7 +40,7 @@ class SolverParams:
     if_taps: int = 13
     dtype: str = "float64"
     steady_t_end: float = 5.0
-    cfl_max: float = math.sqrt(3.0)
+    cfl_max: float | None = None
 
     def __post_init__(self) -> None:
         if self.dtype not in ("float64", "float32"):

@@ -22,10 +22,14 @@ from . import loads
 from .advection import Advection
 from .cache import default_cache_dir, load_or_build
 from .forcing import PulseForcing, PulseParams
-from .ifherk import ifherk_step
+from .ifherk import ifherk_step, stability_limit
 from .kinematics import advance
 from .operators import FlowOperators
 from .params import SolverParams
+
+#: the pointwise CFL number of the full velocity may pass the linear limit briefly and
+#: locally (the extreme episode's dipoles reach 1.45×); beyond this factor it is a blow-up
+RUNAWAY = 2.0
 
 
 class SolverDiverged(RuntimeError):
@@ -42,7 +46,7 @@ def _frozen(a: np.ndarray) -> np.ndarray:
     return a
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class FlowState:
     """Time t, pitch angle α (rad, nose-up +), rate α̇ and the nodal fields ω, ψ (read-only,
     body frame, shape (nx, ny) indexed [i, j])."""
@@ -58,7 +62,7 @@ class FlowState:
         return replace(self, t=float(t))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StepOutput:
     """Loads at the end of a step (time t). c_L, c_D in wind-tunnel axes, c_M about the
     midchord (nose-up +). traction: (f_x̂, f_ŷ) on the fluid at the points; xhat: the
@@ -116,6 +120,9 @@ class PlateSolver:
         self._work = np.empty(self.grid.shape, self.dtype)
         self._win = self.ops.window.slices
         self._wshape = (self.ops.window.ni, self.ops.window.nj)
+        self.cfl_limit = p.cfl_max or stability_limit(p.nu * p.dt / p.dx**2)
+        g = self.grid
+        self._corners = [(x, y) for x in (g.x[0], g.x[-1]) for y in (g.y[0], g.y[-1])]
         self._ctx: tuple[float, float, float, float, Sequence[PulseParams]] = (0, 0, 0, 0, ())
 
     # ----------------------------------------------------------------- states
@@ -156,15 +163,22 @@ class PlateSolver:
         self._ctx = (state.t, state.alpha, state.alpha_dot, float(alpha_ddot), pulses)
         omega, psi, z, cfl = ifherk_step(self, state.omega, state.psi, state.t, h, self._work)
         t1 = state.t + h
-        if cfl * h > self.params.cfl_max:
+        a1, ad1 = advance(state.alpha, state.alpha_dot, alpha_ddot, h)
+        kin = max(self.kinematic_cfl(state.alpha, state.alpha_dot), self.kinematic_cfl(a1, ad1))
+        if kin > self.cfl_limit:
             raise SolverDiverged(
                 state.t,
-                f"CFL number {cfl * h:.3g} beyond the integrator's limit "
-                f"{self.params.cfl_max:.3g} (α̇ = {state.alpha_dot:.3g})",
+                f"CFL number {kin:.3g} of the free stream and the pitch rate α̇ = {ad1:.3g} "
+                f"at the box corners beyond the integrator's limit {self.cfl_limit:.3g}",
+            )
+        if cfl * h > RUNAWAY * self.cfl_limit:
+            raise SolverDiverged(
+                state.t,
+                f"CFL number {cfl * h:.3g} of the flow velocity beyond {RUNAWAY:g}× the "
+                f"integrator's limit {self.cfl_limit:.3g} (the solution is running away)",
             )
         if not np.all(np.isfinite(z)):
             raise SolverDiverged(t1, "non-finite surface traction (the solution blew up)")
-        a1, ad1 = advance(state.alpha, state.alpha_dot, alpha_ddot, h)
         z = _frozen(z)
         c_l, c_d, c_m = loads.force_coefficients(z, self.xhat, self.ds, a1)
         if not math.isfinite(c_l + c_d + c_m):
@@ -172,6 +186,13 @@ class PlateSolver:
         new = FlowState(t1, a1, ad1, _frozen(omega), _frozen(psi))
         out = StepOutput(t1, a1, ad1, c_l, c_d, c_m, self.xhat, z, self.ds, cfl * h)
         return new, out
+
+    def kinematic_cfl(self, alpha: float, alpha_dot: float) -> float:
+        """max over the box corners of (|cos α − α̇ŷ| + |sin α + α̇x̂|)Δt/Δx: the CFL number
+        of the free stream and the frame rotation alone (exact: it is largest at a corner)."""
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        worst = max(abs(ca - alpha_dot * y) + abs(sa + alpha_dot * x) for x, y in self._corners)
+        return worst * self.params.dt / self.params.dx
 
     def vorticity(self, state: FlowState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(x̂, ŷ, ω): node coordinates (1-D, body frame) and the vorticity [i, j]."""
