@@ -20,7 +20,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
+    parser.add_argument(
+        "--formats", default="png,pdf", help="figure formats, comma-separated (default png,pdf)"
+    )
     args = parser.parse_args(argv)
+    formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -31,7 +35,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"analysis: {len(data.runs)} run folders under {args.runs}, experiments: "
         f"{', '.join(data.names) or 'none'}"
     )
-    results = make_all(data, args.out)
+    results = make_all(data, args.out, formats)
 
     written = 0
     for r in results:

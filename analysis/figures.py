@@ -22,10 +22,10 @@ from pathlib import Path
 from . import viscous_figures as vf
 from . import wagner_figures as wf
 from .load import RunData
-from .registry import SEEDS_0_9, Need, Selector, missing
+from .registry import SEEDS_0_9, Need, Output, Selector, missing
 from .tables import summary_table, summary_text, write_table
 
-Draw = Callable[[RunData, Selector, Path, str], list[Path]]
+Draw = Callable[[RunData, Selector, Output, str], list[Path]]
 
 WAGNER_CURVES = "python -m sweep.launch experiment=wagner_curves -m seed=0-9"
 WAGNER_BASELINES = "python -m sweep.launch experiment=wagner_baselines -m"
@@ -246,7 +246,7 @@ def _summarize(needs: tuple[Need, ...], data: RunData) -> tuple[list[str], list[
 
 
 def _draw(
-    spec: FigureSpec, data: RunData, select: Selector, out: Path, stem: str
+    spec: FigureSpec, data: RunData, select: Selector, out: Output, stem: str
 ) -> tuple[list[Path], list[str]]:
     """Draw one figure; an unexpected error becomes a reported line, never a crash."""
     try:
@@ -258,9 +258,12 @@ def _draw(
         return [], [f"drawing failed: {type(err).__name__}: {err}"]
 
 
-def make_all(data: RunData, out: str | Path) -> list[Result]:
-    """Draw every figure and table the runs allow into ``out``; never raises on missing data."""
-    out = Path(out)
+def make_all(
+    data: RunData, out: str | Path, formats: tuple[str, ...] = ("png", "pdf")
+) -> list[Result]:
+    """Draw every figure (in ``formats``) and table the runs allow into ``out``; never raises
+    on missing data."""
+    out = Output(Path(out), tuple(formats))
     results = []
     for spec in FIGURES:
         files, failure = _draw(spec, data, Selector(spec.roles), out, spec.name)
@@ -276,7 +279,9 @@ def make_all(data: RunData, out: str | Path) -> list[Result]:
                     results.append(Result(spec.name, files, failure, experiment=name))
     if not data.evaluations.empty:
         summary = summary_table(data.evaluations)
-        files = write_table(summary_text(summary), summary, out, "summary", formats=("md", "csv"))
+        files = write_table(
+            summary_text(summary), summary, out.dir, "summary", formats=("md", "csv")
+        )
         results.append(Result("summary", files))
     else:
         results.append(Result("summary", [], ["no evaluations.csv with rows under the runs"]))

@@ -131,21 +131,27 @@ def missing(needs: Sequence[Need], data: RunData) -> list[tuple[Need, str]]:
     return out
 
 
-def save(
-    fig, out_dir: str | Path, stem: str, formats: Sequence[str] = ("png", "pdf")
-) -> list[Path]:
-    """Save ``fig`` as ``<out_dir>/<stem>.png`` (150 dpi) and ``.pdf``, close it, return paths."""
+@dataclass(frozen=True)
+class Output:
+    """Where figures go and in which formats (PNG at 150 dpi, PDF)."""
+
+    dir: Path
+    formats: tuple[str, ...] = ("png", "pdf")
+
+
+def save(fig, out: Output | str | Path, stem: str) -> list[Path]:
+    """Save ``fig`` as ``<dir>/<stem>.<format>`` (PNG at 150 dpi), close it, return the paths."""
     import matplotlib.pyplot as plt
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = out if isinstance(out, Output) else Output(Path(out))
+    out.dir.mkdir(parents=True, exist_ok=True)
     paths = []
     fonts = logging.getLogger("fontTools")  # PDF font subsetting warns about font dates
     level = fonts.level
     fonts.setLevel(logging.ERROR)
     try:
-        for fmt in formats:
-            path = out / f"{stem}.{fmt}"
+        for fmt in out.formats:
+            path = out.dir / f"{stem}.{fmt}"
             fig.savefig(path, dpi=150)
             paths.append(path)
     finally:

@@ -16,7 +16,7 @@ from matplotlib.lines import Line2D
 from . import plots
 from .load import RunData, load_vorticity
 from .metrics import best_seed, training_curve
-from .registry import Selector, save
+from .registry import Output, Selector, save
 from .style import (
     BLACK,
     DARK_GREY,
@@ -39,7 +39,7 @@ DETERMINISTIC = ("representative", "extreme")
 RL_OBS = ("no_wake", "pressure")
 
 
-def draw_training_curves(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Return vs steps per training disturbance (one, two pulses); colour = obs, line style =
     evaluation disturbance (one solid, two dashed, three dotted)."""
     ev = select(data.evaluations, "rl")
@@ -94,7 +94,7 @@ def _controllers(episodes: pd.DataFrame) -> list[tuple[str, pd.DataFrame, dict]]
     return out
 
 
-def draw_boxplots(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Return and ‖c_L‖₁ over the random one/two/three-pulse episodes (solid/dashed/dotted):
     no control, P (4 gains), RL without/with pressure trained on two pulses."""
     ep = pd.concat(
@@ -128,7 +128,7 @@ def draw_boxplots(data: RunData, select: Selector, out: Path, stem: str) -> list
         return save(fig, out, stem)
 
 
-def draw_table(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_table(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """The viscous Table (Markdown, LaTeX, CSV) with the paper's values beside ours."""
     ep = pd.concat(
         [
@@ -140,10 +140,10 @@ def draw_table(data: RunData, select: Selector, out: Path, stem: str) -> list[Pa
         return []
     table = viscous_table(ep)
     text, latex = viscous_table_text(table)
-    return write_table(text, table, out, stem, latex_headers=latex)
+    return write_table(text, table, out.dir, stem, latex_headers=latex)
 
 
-def draw_episodes(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """α̈, α, c_L vs t of the representative and extreme episodes: none, P ×4, best RL."""
     columns = []
     for label in DETERMINISTIC:
@@ -187,7 +187,7 @@ def _best_vorticity_run(data: RunData, select: Selector, label: str) -> str | No
     return best[0] if best else None
 
 
-def draw_vorticity(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Vorticity contours at the snapshot times: best RL filled, no control black dotted; the
     plate in white (no control) and dark grey (RL)."""
     columns = []

@@ -17,7 +17,7 @@ from matplotlib.patches import ConnectionPatch
 from . import plots
 from .load import RunData
 from .metrics import best_seed, training_curve
-from .registry import Selector, save
+from .registry import Output, Selector, save
 from .style import (
     BLACK,
     DISTURBANCE_LABELS,
@@ -43,7 +43,7 @@ def _letter(i: int) -> str:
     return PANEL.format("abcdefgh"[i])
 
 
-def draw_training_curves(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Length and return vs steps, one column per training disturbance; colour = obs,
     solid memory 1 / dashed memory 2; each seed evaluated on its training disturbance."""
     ev = select(data.evaluations, "rl")
@@ -96,7 +96,7 @@ def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple]]:
     return groups
 
 
-def draw_boxplots(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Returns of final episodes on smooth (solid) and impulsive (dotted) disturbances: no
     control, LQG, and RL trained on smooth / impulsive / mixed; whiskers at min and max."""
     labels = WAGNER_DISTURBANCES
@@ -155,7 +155,7 @@ def best_rl_series(
     return series[series["run"] == best[0]] if best else series.iloc[:0]
 
 
-def draw_episodes(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """ḧ, α̈, c_L vs t of one smooth and one impulsive episode: no control, LQG, best RL."""
     columns = []
     for dist in WAGNER_DISTURBANCES:
@@ -192,7 +192,7 @@ def draw_episodes(data: RunData, select: Selector, out: Path, stem: str) -> list
         return save(fig, out, stem)
 
 
-def draw_step_response(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_step_response(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Jones' unit step response: c_L,cir with Φ(t) overlaid, and the states x̂₁, x̂₂."""
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(1, 3, figsize=(TEXT_WIDTH, 1.9), layout="constrained")
@@ -202,7 +202,7 @@ def draw_step_response(data: RunData, select: Selector, out: Path, stem: str) ->
         return save(fig, out, stem)
 
 
-def draw_impulse_response(data: RunData, select: Selector, out: Path, stem: str) -> list[Path]:
+def draw_impulse_response(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """c_L, α̈, α̇, α after one ḧ impulse under LQG output feedback, with the decisions at
     t_k (red ×) and the delayed lift samples they used (red ○ at t_{k−1})."""
     series = select(data.series, "lqg", ["impulse"])

@@ -19,7 +19,7 @@ TABLES = {"viscous_table": ("md", "tex", "csv")}
 @pytest.fixture(scope="module")
 def drawn(run_data, tmp_path_factory):
     out = tmp_path_factory.mktemp("figures")
-    return out, figures.make_all(run_data, out)
+    return out, figures.make_all(run_data, out, formats=("png",))  # PDFs: the CLI test
 
 
 def test_every_figure_and_table_from_a_complete_tree(drawn):
@@ -28,7 +28,7 @@ def test_every_figure_and_table_from_a_complete_tree(drawn):
     assert set(canonical) == {f.name for f in figures.FIGURES} | {"summary"}
     for name, result in canonical.items():
         assert result.missing == [], name
-        exts = TABLES.get(name, ("md", "csv") if name == "summary" else ("png", "pdf"))
+        exts = TABLES.get(name, ("md", "csv") if name == "summary" else ("png",))
         assert sorted(p.name for p in result.files) == sorted(f"{name}.{e}" for e in exts)
         assert all(p.stat().st_size > 1000 for p in result.files)
     dpi = Image.open(out / "wagner_boxplots.png").info["dpi"]
@@ -40,7 +40,7 @@ def test_demo_experiment_drawn_under_its_prefix(drawn):
     demo = {r.figure for r in results if r.experiment == "demo"}
     assert demo == {"wagner_training_curves", "wagner_boxplots", "wagner_episodes"}
     assert (out / "demo_wagner_training_curves.png").exists()
-    assert (out / "demo_wagner_boxplots.pdf").exists()
+    assert (out / "demo_wagner_boxplots.png").exists()
     assert not (out / "demo_viscous_boxplots.png").exists()  # no viscous cells in the demo
 
 
