@@ -143,18 +143,25 @@ def impulse_response(
     quantity: str,
     ax: Axes | None = None,
     *,
+    t_min: float | None = None,
     t_max: float | None = None,
     highlight_k: int | None = None,
     **line: Any,
 ) -> Axes:
-    """One quantity of an output-feedback episode vs t up to ``t_max``.
+    """One quantity of an output-feedback episode vs t in [``t_min``, ``t_max``].
 
     α̈ is piecewise constant from its decision instant t_k: the decisions are marked with
     red × at (t_k, α̈_k). The lift that decision k used is c_L,k−1 (one step of delay):
     the c_L panel marks those samples with red ○ at t_{k−1}. ``highlight_k`` draws dotted
-    verticals at t_{k−1} and t_k to show one decision and its delayed measurement."""
+    verticals at t_{k−1} and t_k (k indexes the whole episode) to show one decision and its
+    delayed measurement."""
     ax = _axis(ax)
-    s = series if t_max is None else series[series["t"] <= t_max + 1e-9]
+    s = series.reset_index(drop=True)
+    t_all = s["t"].to_numpy(float)
+    keep = (t_all >= (t_min if t_min is not None else -np.inf) - 1e-9) & (
+        t_all <= (t_max if t_max is not None else np.inf) + 1e-9
+    )
+    s = s[keep]
     t = s["t"].to_numpy(float)
     y = s[quantity].to_numpy(float)
     line = {"color": BLACK} | line
@@ -166,8 +173,8 @@ def impulse_response(
     elif quantity == "c_L":
         used = r"lift $c_{L,k-1}$ used at $t_k$"
         ax.plot(t[:-1], y[:-1], marker="o", markerfacecolor="none", label=used, **marker)
-    if highlight_k is not None and 1 <= highlight_k < len(t):
-        for tk in (t[highlight_k - 1], t[highlight_k]):
+    if highlight_k is not None and 1 <= highlight_k < len(t_all):
+        for tk in (t_all[highlight_k - 1], t_all[highlight_k]):
             ax.axvline(tk, color=RED, linestyle=":", linewidth=0.8)
     ax.set_ylabel(LABELS.get(quantity, quantity))
     return ax

@@ -133,7 +133,9 @@ def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> li
 
 
 def _episode(series: pd.DataFrame, episode_seed) -> pd.DataFrame:
-    """The rows of one recorded episode (``episode_seed``, else the first one), sorted by k."""
+    """The rows of one recorded episode (``episode_seed``, else the first one) of the first
+    run, sorted by k."""
+    series = series[series["run"] == series["run"].min()]
     if episode_seed is not None and (series["episode_seed"] == episode_seed).any():
         rows = series[series["episode_seed"] == episode_seed]
     else:
@@ -213,13 +215,13 @@ def draw_impulse_response(data: RunData, select: Selector, out: Output, stem: st
     tau = float(t[1] - t[0]) if len(t) > 1 else 0.1
     hit = np.flatnonzero(np.abs(ep["h_ddot"].fillna(0).to_numpy(float)) > 0)
     k0 = int(hit[0]) if hit.size else 0
-    t_max = t[0] + (k0 + 30) * tau
+    t_min, t_max = t[0] + max(0, k0 - 5) * tau, t[0] + (k0 + 20) * tau
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
             4, 1, figsize=(TEXT_WIDTH / 2, 4.6), sharex=True, layout="constrained"
         )
         for ax, q in zip(axes, ("c_L", "alpha_ddot", "alpha_dot", "alpha"), strict=True):
-            plots.impulse_response(ep, q, ax, t_max=t_max, highlight_k=k0 + 1)
+            plots.impulse_response(ep, q, ax, t_min=t_min, t_max=t_max, highlight_k=k0 + 1)
         _connect_delay(ep, k0 + 1, axes[0], axes[1])
         handles = [h for ax in axes[:2] for h in ax.get_legend_handles_labels()[0]]
         fig.legend(handles, [h.get_label() for h in handles], loc="outside upper center")
