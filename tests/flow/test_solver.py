@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sweep.flow import SolverDiverged
+from sweep.flow import PlateSolver, SolverDiverged, SolverParams
 
 ALPHA10 = np.radians(10.0)
 
@@ -105,3 +105,12 @@ def test_vorticity_has_coordinates(paper_solver, alpha10_run):
     assert x[0] == pytest.approx(-1.26) and y[-1] == pytest.approx(0.51)
     # Kelvin: an impulsive start from rest keeps zero total circulation (nothing left the box)
     assert abs(omega.sum()) < 1e-10 * np.abs(omega).sum()
+
+
+def test_float32_fields_track_float64(alpha10_run, cache_dir):
+    single = PlateSolver(SolverParams(dtype="float32"), cache_dir=cache_dir)
+    state, outs = single.run(single.initial_state(alpha=ALPHA10), 50)
+    assert state.omega.dtype == np.float32
+    ref = alpha10_run[1][-1]
+    assert abs(outs[-1].c_L - ref.c_L) < 1e-4 * abs(ref.c_L)
+    assert abs(outs[-1].c_D - ref.c_D) < 1e-4 * abs(ref.c_D)
