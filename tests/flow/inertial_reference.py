@@ -14,10 +14,9 @@ import numpy as np
 from sweep.flow.advection import Advection
 from sweep.flow.ifherk import ifherk_step
 from sweep.flow.integrating_factor import IntegratingFactor
-from sweep.flow.kinematics import advance
 from sweep.flow.lgf import lgf_table
 from sweep.flow.params import SolverParams
-from sweep.flow.plate import SurfaceOperators, plate_points
+from sweep.flow.plate import SurfaceOperators, advance, plate_points
 from sweep.flow.poisson import LGFConvolution, Window
 
 

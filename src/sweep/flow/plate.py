@@ -14,6 +14,10 @@ Operators (δ_h = φ(x/Δx)φ(y/Δx)/Δx² the DDF, C: ψ ↦ (u, v) on the edge
   (Cᵀ is the discrete curl from edges to nodes), i.e. B₁ = (ds/Δx²)(E C)ᵀ.
 
 Both are scipy CSR matrices on the flattened node index i·ny + j.
+
+Kinematics: the plate pitches about the midchord with α̈ piecewise constant, so over a
+time τ from (α, α̇): α(t + τ) = α + α̇τ + ½α̈τ², α̇(t + τ) = α̇ + α̈τ (``advance``; radians,
+convective time, α positive nose-up).
 """
 
 from __future__ import annotations
@@ -30,6 +34,11 @@ def plate_points(n: int) -> tuple[np.ndarray, float]:
     if n < 2:
         raise ValueError(f"the plate needs at least 2 points, got {n}")
     return -0.5 + (np.arange(n) + 0.5) / n, 1.0 / n
+
+
+def advance(alpha: float, alpha_dot: float, alpha_ddot: float, tau: float) -> tuple[float, float]:
+    """(α, α̇) after a time τ of constant α̈ (exact)."""
+    return alpha + tau * (alpha_dot + 0.5 * tau * alpha_ddot), alpha_dot + tau * alpha_ddot
 
 
 def curl_operator(grid: Grid) -> sp.csr_matrix:

@@ -4,7 +4,7 @@
 constraint E C ψ = u′_s − U′_∞ at the plate points, with ψ the free-space streamfunction,
 U′_∞ = (cos α, sin α) the free stream in body axes and u′_s = (0, −α̇ x̂) the plate
 velocity (pivot at the midchord), by one IF-HERK step per call (``ifherk.py``). α and α̇
-are evaluated at every stage time from the step's constant α̈ (``kinematics.py``).
+are evaluated at every stage time from the step's constant α̈ (``plate.advance``).
 The state is immutable: a step returns a new ``FlowState`` and never writes into the old
 one, so a cached steady state can reset any number of episodes.
 """
@@ -23,9 +23,9 @@ from .advection import Advection
 from .cache import default_cache_dir, load_or_build
 from .forcing import PulseForcing, PulseParams
 from .ifherk import ifherk_step, stability_limit
-from .kinematics import advance
 from .operators import FlowOperators
 from .params import SolverParams
+from .plate import advance
 
 #: the pointwise CFL number of the full velocity may pass the linear limit briefly and
 #: locally (the extreme episode's dipoles reach 1.45×); beyond this factor it is a blow-up
