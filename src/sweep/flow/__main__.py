@@ -2,13 +2,15 @@
 
     python -m sweep.flow --alpha 10 --t-end 1 --out cl.csv
     python -m sweep.flow --alpha 0 --t-end 0.3 --alpha-ddot "0:1" --out ramp.csv
-    python -m sweep.flow --from-steady --t-end 3 --pulse -1,-0.125,0.07,0.07,0.5,0.02,1,1.0714 \
-        --out pulse.csv
+    python -m sweep.flow --from-steady --t-end 3 --out pulse.csv \
+        --pulse=-1,-0.125,0.07,0.07,0.5,0.02,1,1.0714 --pulse=-1,-0.125,0.07,0.07,1.25,0.02,1,1.0714
 
 writes one row per solver step, columns ``t,c_L,c_D,c_M`` (wind-tunnel axes; c_M about the
 midchord, nose-up positive), and optional vorticity snapshots (``.npz`` with x, y, omega).
 ``--alpha-ddot`` is a piecewise-constant schedule "t0:v0,t1:v1,…" (α̈ = v_k from t_k on;
-α̈ = 0 before t0).
+α̈ = 0 before t0). Write ``--pulse=…`` with "=" (the values start with a minus sign).
+The validation runs of the issue: ``--alpha 10 --t-end 0.9`` (paper box), add
+``--xlim -2.5 3 --ylim -1 1`` (box 2×) or ``--dx 0.0075 --dt 0.003 --if-taps 15`` (Δx/2).
 """
 
 from __future__ import annotations
