@@ -158,11 +158,13 @@ def _read_csv(path: Path) -> pd.DataFrame | None:
     return df if len(df) else None
 
 
-def _with_keys(df: pd.DataFrame, keys: dict[str, Any], first: Iterable[str] = ()) -> pd.DataFrame:
-    head = pd.DataFrame({k: [v] * len(df) for k, v in keys.items()}, index=df.index)
-    extra = pd.DataFrame({k: [v] * len(df) for k, v in first}, index=df.index) if first else None
-    parts = [head] + ([extra] if extra is not None else []) + [df]
-    return pd.concat(parts, axis=1)
+def _with_keys(
+    df: pd.DataFrame, keys: dict[str, Any], extra: Iterable[tuple[str, Any]] = ()
+) -> pd.DataFrame:
+    """``df`` with the run's keys (then ``extra`` columns) prepended, constant per row."""
+    columns = {**keys, **dict(extra)}
+    head = pd.DataFrame({k: [v] * len(df) for k, v in columns.items()}, index=df.index)
+    return pd.concat([head, df.drop(columns=[c for c in columns if c in df])], axis=1)
 
 
 def _concat(frames: list[pd.DataFrame], columns: tuple[str, ...]) -> pd.DataFrame:

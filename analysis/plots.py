@@ -2,7 +2,8 @@
 
 - :func:`training_curve`: μ̃(s) with a shaded band μ̃ ± σ̃ (:func:`analysis.metrics.training_curve`);
 - :func:`boxplot`: boxes of samples with whiskers at the minimum and maximum
-  (``whis=(0, 100)``, the paper's convention, not matplotlib's 1.5·IQR);
+  (``whis=(0, 100)``, the paper's convention, not matplotlib's 1.5·IQR); :func:`clip_low`
+  cuts the axis above far-out minima and labels them;
 - :func:`time_series`: one quantity of one recorded episode vs t (α̈ piecewise constant);
 - :func:`step_response`: Jones' unit step response, Φ(t) overlaid on c_L,cir;
 - :func:`impulse_response`: one quantity of an output-feedback impulse response, with the
@@ -100,6 +101,45 @@ def boxplot(
             capprops={"color": color, "linewidth": 1.0},
             medianprops={"color": color, "linewidth": 1.5},
         )
+    return ax
+
+
+def clip_low(
+    samples: Sequence[ArrayLike],
+    positions: Sequence[float],
+    ax: Axes | None = None,
+    *,
+    factor: float = 3.0,
+) -> Axes:
+    """Keep far-out minima (an unstable policy) from flattening every box: the lower axis
+    limit becomes max(min x, x_max − factor·(x_max − lowest median)); each whisker cut there
+    is marked with ▼ and its minimum written beside it."""
+    ax = _axis(ax)
+    finite = [np.asarray(x, float)[np.isfinite(x)] for x in samples]
+    finite = [(x, p) for x, p in zip(finite, positions, strict=True) if x.size]
+    if not finite:
+        return ax
+    top = max(x.max() for x, _ in finite)
+    low_median = min(np.median(x) for x, _ in finite)
+    floor = top - factor * max(top - low_median, 1e-12)
+    if min(x.min() for x, _ in finite) >= floor:
+        return ax
+    margin = 0.04 * (top - floor)
+    ax.set_ylim(floor - margin, top + margin)
+    for x, p in finite:
+        if x.min() < floor:
+            ax.plot([p], [floor], marker="v", color=BLACK, markersize=4, clip_on=False)
+            ax.annotate(
+                f"min {x.min():.2g}",
+                (p, floor),
+                xytext=(0, 5),
+                textcoords="offset points",
+                fontsize="x-small",
+                rotation=90,
+                ha="center",
+                va="bottom",
+                bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5},
+            )
     return ax
 
 

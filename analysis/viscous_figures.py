@@ -106,8 +106,11 @@ def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> li
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(2, 1, figsize=(TEXT_WIDTH, 3.8), sharex=True, layout="constrained")
         for ax, value in zip(axes, ("return", "cl_l1"), strict=True):
+            every, where = [], []
             for i, (_, rows, style) in enumerate(groups):
                 samples = [rows.loc[rows["label"] == d, value].to_numpy() for d in PULSES]
+                every += samples
+                where += [i - 0.27, i, i + 0.27]
                 plots.boxplot(
                     samples,
                     [i - 0.27, i, i + 0.27],
@@ -116,6 +119,8 @@ def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> li
                     linestyles=[PULSE_LINESTYLES[d] for d in PULSES],
                     width=0.22,
                 )
+            if value == "return":
+                plots.clip_low(every, where, ax)
             ax.set_ylabel(LABELS[value])
         axes[1].set_xticks(range(len(groups)), [g[0] for g in groups])
         axes[1].set_xlim(-0.6, len(groups) - 0.4)

@@ -111,12 +111,16 @@ def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> li
         return []
     with plt.rc_context(PAPER_RC):
         fig, ax = plt.subplots(figsize=(TEXT_WIDTH, 2.6), layout="constrained")
+        every, where = [], []
         for i, (_, rows, color) in enumerate(groups):
             samples = [rows.loc[rows["label"] == d, "return"].to_numpy() for d in labels]
+            every += samples
+            where += [i - 0.2, i + 0.2]
             styles = [WAGNER_DISTURBANCE_LINESTYLES[d] for d in labels]
             plots.boxplot(
                 samples, [i - 0.2, i + 0.2], ax, colors=[color] * 2, linestyles=styles, width=0.32
             )
+        plots.clip_low(every, where, ax)
         ax.set_xticks(range(len(groups)), [g[0] for g in groups])
         ax.set_xlim(-0.6, len(groups) - 0.4)
         ax.set_ylabel(LABELS["return"])
@@ -158,11 +162,16 @@ def best_rl_series(
 
 
 def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
-    """ḧ, α̈, c_L vs t of one smooth and one impulsive episode: no control, LQG, best RL."""
+    """ḧ, α̈, c_L vs t of one smooth and one impulsive episode: no control, LQG, best RL (the
+    best seed trained on that disturbance; for a non-canonical experiment without such
+    cells, the best seed of any training)."""
     columns = []
     for dist in WAGNER_DISTURBANCES:
         lines = [(agent, select(data.series, agent, [dist])) for agent in ("none", "lqg")]
-        lines.append(("td3", best_rl_series(data, select, "rl", dist, train=dist)))
+        rl = best_rl_series(data, select, "rl", dist, train=dist)
+        if rl.empty and select.name is not None:  # a smoke sweep may train on one kind only
+            rl = best_rl_series(data, select, "rl", dist)
+        lines.append(("td3", rl))
         lines = [(a, s) for a, s in lines if len(s)]
         if lines:
             columns.append((dist, lines))

@@ -129,3 +129,16 @@ def test_paper_colours():
     assert style.agent_style("proportional-0.5")["color"] == (1.0, 0.6, 0.0)
     assert style.agent_style("lqg")["color"] == style.RED
     assert style.agent_label("proportional-0.75") == r"P ($K_p$ = 0.75)"
+
+
+def test_clip_low_cuts_far_out_minima_only():
+    good = [np.linspace(100.0, 200.0, 11), np.linspace(150.0, 190.0, 11)]
+    ax = plots.boxplot(good, [0, 1])
+    before = ax.get_ylim()
+    assert plots.clip_low(good, [0, 1], ax).get_ylim() == before  # nothing far out
+    bad = [*good, np.r_[np.full(10, 150.0), -3e5]]  # medians 150, 170, 150
+    ax = plots.boxplot(bad, [0, 1, 2])
+    plots.clip_low(bad, [0, 1, 2], ax)
+    # floor = max − 3·(max − lowest median) = 200 − 3·(200 − 150) = 50
+    assert ax.get_ylim()[0] == pytest.approx(50 - 0.04 * 150)
+    assert [t.get_text() for t in ax.texts] == ["min -3e+05"]
