@@ -17,7 +17,6 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_partial_data(run_tree, tmp_path):
     runs = tmp_path / "runs"
-    fx.build_demo(runs)  # smoke scale: 2 seeds, 4 checkpoints, no_wake/pressure, memory 2
     for seed in (0, 1):  # two seeds of one training-curve cell
         src = fx.run_dir(run_tree, "wagner_curves", "wagner", "smooth", "pressure", 2, "td3", seed)
         shutil.copytree(src, runs / src.relative_to(run_tree))
@@ -38,9 +37,8 @@ def test_partial_data(run_tree, tmp_path):
     written = {p.name for p in out.iterdir()}
     assert {
         "summary.md", "summary.csv", "wagner_step_response.png", "wagner_step_response.pdf",
-        "wagner_training_curves.png", "wagner_boxplots.png", "wagner_episodes.png",
-        "demo_wagner_training_curves.png", "demo_wagner_boxplots.png",
-        "demo_wagner_episodes.png",
+        "wagner_training_curves.png", "wagner_training_curves.pdf", "wagner_boxplots.png",
+        "wagner_episodes.png",
     } <= written  # fmt: skip
     assert not any(n.startswith("viscous") for n in written)
     for name in written:
@@ -62,4 +60,6 @@ def test_partial_data(run_tree, tmp_path):
                 assert f"produce with: {need.command}" in block, spec.name
     assert "drawing failed" not in log
     summary = (out / "summary.md").read_text()
-    assert "| demo | wagner | smooth | pressure | 2 | td3 | smooth | 40000 | 2 |" in summary
+    assert (
+        "| wagner_curves | wagner | smooth | pressure | 2 | td3 | smooth | 120000 | 2 |" in summary
+    )

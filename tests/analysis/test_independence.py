@@ -17,7 +17,7 @@ for m in pkgutil.iter_modules(analysis.__path__):
     importlib.import_module(f"analysis.{m.name}")
 from analysis.__main__ import main
 with tempfile.TemporaryDirectory() as d:
-    assert main(["--runs", d, "--out", d + "/out"]) == 0
+    assert main(["--runs", d, "--out", d + "/out", "--formats", "png"]) == 0
 bad = [m for m in sys.modules if m == "sweep" or m.startswith("sweep.")]
 assert not bad, bad
 print("ok", len([m for m in sys.modules if m.startswith("analysis")]))
