@@ -16,7 +16,7 @@ seed: 0
 memory: ${env.default_memory}
 name: default
 runs_dir: runs
-total_steps: ${env.steps.${scale.name}}
+total_steps: ${env.budget.${scale.name}.total_steps}
 torch_threads: 1
 keep_every: 100000
 progress: auto

@@ -1,5 +1,6 @@
 # The paper's budgets (SPEC §4): 1 000 000 steps (Wagner), 500 000 (viscous).
+# The numbers are per env: env.budget.paper.
 name: paper
-eval_every: 10000
-eval_episodes: 10
-learning_starts: 10000
+eval_every: ${env.budget.paper.eval_every}
+eval_episodes: ${env.budget.paper.eval_episodes}
+learning_starts: ${env.budget.paper.learning_starts}

@@ -1,5 +1,6 @@
 # A laptop-hour for a ten-seed Wagner cell on two cores.
+# The numbers are per env: env.budget.quick.
 name: quick
-eval_every: 5000
-eval_episodes: 10
-learning_starts: 10000
+eval_every: ${env.budget.quick.eval_every}
+eval_episodes: ${env.budget.quick.eval_episodes}
+learning_starts: ${env.budget.quick.learning_starts}

@@ -1,5 +1,6 @@
-# Seconds per run: for tests and the demo.
+# Seconds to a couple of minutes per run: for tests and the demo.
+# The numbers are per env: env.budget.smoke.
 name: smoke
-eval_every: 400
-eval_episodes: 10
-learning_starts: 200
+eval_every: ${env.budget.smoke.eval_every}
+eval_episodes: ${env.budget.smoke.eval_episodes}
+learning_starts: ${env.budget.smoke.learning_starts}

@@ -20,7 +20,7 @@ from sweep.validation import ConfigError
 class EnvConf:
     name: str = MISSING  # wagner | viscous
     kwargs: dict[str, Any] = field(default_factory=dict)  # constructor keyword arguments
-    steps: dict[str, int] = field(default_factory=dict)  # training budget per scale
+    budget: dict[str, dict[str, int]] = field(default_factory=dict)  # per scale
     obs_allowed: list[str] = field(default_factory=list)
     default_memory: int = 1
 
