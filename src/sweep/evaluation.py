@@ -8,7 +8,9 @@ generator seeded with it, so batched and sequential evaluation see the same epis
 Per-episode record (SPEC §5): seed, return, length, cl_l1 = τΣ|c_L,k|,
 alpha_ddot_l1 = τΣ|α̈_k|, mean_abs_cl, terminated (and for the viscous env power_mean,
 the mean power coefficient C̄_P). Time series (on request): t, h_ddot, alpha_ddot, alpha,
-alpha_dot, c_L per step (the viscous env adds its own keys).
+alpha_dot, c_L per step (the viscous env adds its own keys, and with ``record_vorticity``
+in the spec the sequential path puts the env's snapshots {x, y, t, omega, alpha} under
+``"vorticity"`` of each episode's series).
 """
 
 from __future__ import annotations
@@ -73,15 +75,20 @@ def evaluate_sequential(controller, spec, seeds, terminate_on_lift=False, series
         controller.reset(1)
         obs, _ = env.reset(seed=seed)
         ret, length, infos, terminated = 0.0, 0, [], False
+        snapshots = None
         while True:
             action, _ = controller.predict(obs, deterministic=True)
             obs, r, terminated, truncated, info = env.step(action)
             ret += r
             length += 1
+            if "vorticity" in info:
+                snapshots = info.pop("vorticity")
             infos.append(info)
             if terminated or truncated:
                 break
         cols = {k: np.array([inf[k] for inf in infos]) for k in infos[0]}
+        if snapshots is not None:  # viscous env with record_vorticity: {x, y, t, omega, alpha}
+            cols["vorticity"] = snapshots
         records.append(_record(seed, ret, length, terminated, cols, tau))
         if i < series:
             all_series.append(cols)

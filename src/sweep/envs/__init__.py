@@ -2,7 +2,9 @@
 observation set + reward + termination; memory is a wrapper.
 
 ``make_env(env="wagner", memory=2, **kwargs)`` builds one; gymnasium ids
-``sweep/Wagner-v0`` (kwargs as :class:`WagnerEnvParams`, plus ``memory``).
+``sweep/Wagner-v0`` (kwargs as :class:`WagnerEnvParams`, plus ``memory``) and
+``sweep/Viscous-v0`` (kwargs as :class:`sweep.envs.viscous.ViscousEnvParams`, plus
+``memory``, default 4).
 """
 
 from __future__ import annotations
@@ -33,7 +35,15 @@ def _wagner_entry(memory: int = 1, **kwargs) -> gym.Env:
     return make_env("wagner", memory=memory, **kwargs)
 
 
+def _viscous_entry(memory: int = 4, **kwargs) -> gym.Env:
+    return make_env("viscous", memory=memory, **kwargs)
+
+
 if "sweep/Wagner-v0" not in gym.registry:
     gym.register("sweep/Wagner-v0", entry_point="sweep.envs:_wagner_entry", max_episode_steps=None)
+if "sweep/Viscous-v0" not in gym.registry:
+    gym.register(
+        "sweep/Viscous-v0", entry_point="sweep.envs:_viscous_entry", max_episode_steps=None
+    )
 
 __all__ = ["MemoryWrapper", "WagnerEnv", "WagnerEnvParams", "make_env"]

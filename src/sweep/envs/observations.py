@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sweep.validation import check_choice
+from sweep.validation import ConfigError, check_choice
 
 WAGNER_OBS = ("no_wake", "pressure", "full_wake")
 VISCOUS_OBS = ("no_wake", "pressure")
@@ -40,3 +40,25 @@ def wagner_observation_set(name: str, sensors: tuple[float, ...] = WAGNER_SENSOR
     if name == "pressure":
         return ObservationSet(name, tuple(f"dp@{x:g}" for x in sensors))
     return ObservationSet(name, ("alpha_eff", "wake_1", "wake_2"))
+
+
+#: 7 sensors equally spaced over 30–70 % chord (paper text) or 20–80 % chord (authors' code)
+VISCOUS_SENSORS = {
+    "paper": tuple(round(-0.2 + 0.4 * i / 6, 12) for i in range(7)),
+    "authors_code": tuple(round(-0.3 + 0.6 * i / 6, 12) for i in range(7)),
+}
+
+
+def viscous_observation_set(name: str, sensors: tuple[float, ...]) -> ObservationSet:
+    """The viscous env's sets: ``no_wake`` (α, α̇, lift) and ``pressure`` (+ Δp at
+    ``sensors``). ``full_wake`` does not exist here: the flow state is the whole vorticity
+    field, which the paper could not train a policy on."""
+    if name == "full_wake":
+        raise ConfigError(
+            "obs='full_wake' is not available for env=viscous: its state is the whole "
+            "vorticity field, not a few wake states; allowed: " + ", ".join(VISCOUS_OBS)
+        )
+    check_choice("observation set for env=viscous", name, VISCOUS_OBS)
+    if name == "no_wake":
+        return ObservationSet(name, ())
+    return ObservationSet(name, tuple(f"dp@{x:g}" for x in sensors))
