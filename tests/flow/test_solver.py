@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sweep.flow import PlateSolver, SolverDiverged, SolverParams
+from sweep.flow import PlateSolver, PulseParams, SolverDiverged, SolverParams
 
 ALPHA10 = np.radians(10.0)
 
@@ -17,6 +17,18 @@ def test_zero_incidence_has_no_lift(paper_solver):
         assert abs(out.c_L) < 1e-10
         assert abs(out.c_M) < 1e-10
     assert out.c_D > 0.3  # skin friction of the young boundary layers (both sides)
+
+
+def test_symmetric_pulse_keeps_zero_lift(paper_solver):
+    # a pulse on the chord line pushing along it: the flow stays mirror-symmetric
+    pulse = PulseParams(-1.0, 0.0, 0.07, 0.07, 0.1, 0.02, 1.0, 0.0)
+    state = paper_solver.steady_state()
+    c_d = []
+    for _ in range(100):
+        state, out = paper_solver.step(state, 0.0, [pulse])
+        assert abs(out.c_L) < 1e-10 and abs(out.c_M) < 1e-10
+        c_d.append(out.c_D)
+    assert np.ptp(c_d) > 1e-3  # the disturbance did reach the plate
 
 
 def test_steady_state_is_symmetric_and_drags(paper_solver):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import os
 import tempfile
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -82,5 +83,8 @@ def load_or_build(
     if arrays is not None:
         return arrays, True
     arrays = build()
-    save(path, key, arrays)
+    try:
+        save(path, key, arrays)
+    except OSError as err:  # a read-only or full cache directory must not stop a run
+        warnings.warn(f"could not write the flow cache {path}: {err}", stacklevel=2)
     return arrays, False

@@ -94,7 +94,8 @@ class StepOutput:
 
 
 class PlateSolver:
-    """Planned body-frame solver for ``params``; build once per process.
+    """Planned body-frame solver for ``params``; build once per process (one per thread:
+    ``step`` keeps the current step's kinematics on the object).
 
     ``cache_dir``: where operators and the steady state are cached (default
     ``$SWEEP_CACHE`` or ``~/.cache/sweep/flow``); ``cache=False`` disables the cache.
@@ -126,13 +127,21 @@ class PlateSolver:
         self._ctx: tuple[float, float, float, float, Sequence[PulseParams]] = (0, 0, 0, 0, ())
 
     # ----------------------------------------------------------------- states
-    def initial_state(self, alpha: float = 0.0, alpha_dot: float = 0.0, t: float = 0.0):
+    def initial_state(
+        self, alpha: float = 0.0, alpha_dot: float = 0.0, t: float = 0.0
+    ) -> FlowState:
         """Fluid at rest relative to the wind tunnel's free stream switched on at t
         (impulsive start): ω = 0."""
         z = np.zeros(self.grid.shape, self.dtype)
         return FlowState(float(t), float(alpha), float(alpha_dot), _frozen(z), _frozen(z.copy()))
 
-    def run(self, state: FlowState, n_steps: int, alpha_ddot: float = 0.0, pulses=()):
+    def run(
+        self,
+        state: FlowState,
+        n_steps: int,
+        alpha_ddot: float = 0.0,
+        pulses: Sequence[PulseParams] = (),
+    ) -> tuple[FlowState, list[StepOutput]]:
         """Advance ``n_steps`` steps; return (state, list of StepOutput)."""
         outs = []
         for _ in range(n_steps):
@@ -203,7 +212,9 @@ class PlateSolver:
         t0, a0, ad0, add, _ = self._ctx
         return advance(a0, ad0, add, t - t0)
 
-    def explicit(self, omega, psi, t, out, want_cfl):
+    def explicit(
+        self, omega: np.ndarray, psi: np.ndarray, t: float, out: np.ndarray, want_cfl: bool
+    ) -> float:
         alpha, alpha_dot = self._kinematics(t)
         cfl = self.advection(omega, psi, alpha, alpha_dot, out, want_cfl)
         pulses = self._ctx[4]
@@ -211,10 +222,12 @@ class PlateSolver:
             self.forcing.vorticity_source(pulses, t, alpha, out)
         return cfl
 
-    def half_step(self, x):
+    def half_step(self, x: np.ndarray) -> np.ndarray:
         return self.ops.half(x)
 
-    def project(self, ystar, t, kind):
+    def project(
+        self, ystar: np.ndarray, t: float, kind: str
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         alpha, alpha_dot = self._kinematics(t)
         ystar[0, :] = 0.0
         ystar[-1, :] = 0.0
@@ -232,5 +245,5 @@ class PlateSolver:
         psi += self.ops.poisson_window(corr)
         return ystar, psi, g
 
-    def add_force(self, x, g, kind, scale):
+    def add_force(self, x: np.ndarray, g: np.ndarray, kind: str, scale: float) -> None:
         x[self._win] += (scale * (self.ops.m[kind] @ g)).reshape(self._wshape)
