@@ -128,3 +128,33 @@ def test_steady_lift_at_ten_degrees(cache_dir):
     print(f"α = 10°, t ∈ [9, 10]: mean c_L = {cl.mean():.4f} (range {np.ptp(cl):.1e})")
     assert abs(cl.mean() - 0.72) < 0.02  # design notes: ≈ 0.72 in the paper box
     assert np.ptp(cl) < 0.01  # steady
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("gain", "paper_return", "paper_norm"),
+    [(0.25, 70.6, 0.144), (0.5, 76.5, 0.082), (0.75, 73.8, 0.062), (1.0, 63.1, 0.057)],
+)
+def test_representative_episode_with_proportional_control(
+    paper_solver, gain, paper_return, paper_norm
+):
+    # the Table's P-control columns: α̈/α̈_max = −K_p c_L/0.2 with the lift of the last
+    # completed solver step (one-step delay), reward 1 − |c_L|/0.2 − 2|Δα̈|/α̈_max
+    pulses = [
+        PulseParams(-1.0, -0.125, 0.07, 0.07, t0, 0.02, 1.0, 3 * 0.125 / 0.35) for t0 in (0.5, 1.25)
+    ]
+    state = paper_solver.steady_state()
+    lift, prev, ret, lifts = 0.0, 0.0, 0.0, []
+    for _ in range(100):
+        add = 10.0 * float(np.clip(-gain * lift / 0.2, -1.0, 1.0))
+        for _ in range(5):
+            state, out = paper_solver.step(state, add, pulses)
+        lift = out.c_L
+        lifts.append(lift)
+        ret += 1.0 - abs(lift) / 0.2 - 2.0 * abs(add - prev) / 10.0
+        prev = add
+        assert abs(state.alpha_dot) < 1.8
+    norm = 0.03 * np.sum(np.abs(lifts))
+    print(f"P-control K_p = {gain}: return {ret:.2f} (paper {paper_return}), ‖c_L‖₁ {norm:.4f}")
+    assert abs(ret - paper_return) < 1.5
+    assert abs(norm - paper_norm) < 0.2 * paper_norm
