@@ -41,7 +41,8 @@ def test_steady_state_is_cached_and_a_corrupt_file_is_rebuilt(tmp_path, small_pa
     raw[mid : mid + 64] = bytes(64)
     path.write_bytes(bytes(raw))
     assert load(path, small_params.key()) is None
-    rebuilt = again.steady_state()
+    assert again.steady_state() is again.steady_state()  # memoized in the process
+    rebuilt = PlateSolver(small_params, cache_dir=tmp_path).steady_state()
     assert np.allclose(rebuilt.omega, first.omega, rtol=0, atol=1e-12 * np.abs(first.omega).max())
     assert load(path, small_params.key()) is not None
     # a file written under another key is a miss

@@ -125,6 +125,7 @@ class PlateSolver:
         g = self.grid
         self._corners = [(x, y) for x in (g.x[0], g.x[-1]) for y in (g.y[0], g.y[-1])]
         self._ctx: tuple[float, float, float, float, Sequence[PulseParams]] = (0, 0, 0, 0, ())
+        self._steady: FlowState | None = None
 
     # ----------------------------------------------------------------- states
     def initial_state(
@@ -151,7 +152,10 @@ class PlateSolver:
 
     def steady_state(self) -> FlowState:
         """The α = 0 flow after an impulsive start of ``steady_t_end`` convective times,
-        cached on disk; its clock is reset to t = 0."""
+        cached on disk (and in memory: every call returns the same immutable state); its
+        clock is reset to t = 0."""
+        if self._steady is not None:
+            return self._steady
         n_steps = math.ceil(self.params.steady_t_end / self.params.dt - 1e-9)
 
         def build() -> dict[str, np.ndarray]:
@@ -161,7 +165,8 @@ class PlateSolver:
         arrays, _ = load_or_build(self.cache_dir, "steady", self.params.key(), build)
         omega = np.array(arrays["omega"], dtype=self.dtype)
         psi = np.array(arrays["psi"], dtype=self.dtype)
-        return FlowState(0.0, 0.0, 0.0, _frozen(omega), _frozen(psi))
+        self._steady = FlowState(0.0, 0.0, 0.0, _frozen(omega), _frozen(psi))
+        return self._steady
 
     # ------------------------------------------------------------------ step
     def step(
