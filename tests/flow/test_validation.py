@@ -7,9 +7,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from inertial_reference import InertialPlate
 
 from sweep.flow import PlateSolver, PulseParams, SolverParams
+
+from .inertial_reference import InertialPlate
 
 ALPHA = np.radians(10.0)
 
