@@ -115,6 +115,10 @@ def test_vorticity_has_coordinates(paper_solver, alpha10_run):
     x, y, omega = paper_solver.vorticity(state)
     assert omega.shape == (x.size, y.size) == (185, 69)
     assert x[0] == pytest.approx(-1.26) and y[-1] == pytest.approx(0.51)
+    xw, yw, _ = paper_solver.vorticity(state, frame="wind_tunnel")
+    # the trailing edge (x̂ = 0.5, ŷ = 0) sits below the pivot at positive incidence
+    i_te = int(np.argmin(np.abs(x - 0.5)))
+    assert yw[i_te, paper_solver.grid.j0] == pytest.approx(-0.5 * np.sin(state.alpha), abs=0.02)
     # Kelvin: an impulsive start from rest keeps zero total circulation (nothing left the box)
     assert abs(omega.sum()) < 1e-10 * np.abs(omega).sum()
 

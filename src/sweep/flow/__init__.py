@@ -34,8 +34,11 @@ Pulses are skipped when |t − t0| > 4σ_t.
 - ``solver.step(state, alpha_ddot, pulses=()) -> (FlowState, StepOutput)``: one solver
   step Δt with constant α̈ (α, α̇ exact at every stage time); never mutates ``state``.
 - ``solver.run(state, n_steps, alpha_ddot=0.0, pulses=()) -> (FlowState, [StepOutput])``.
-- ``solver.vorticity(state) -> (x, y, omega)``: 1-D node coordinates (body frame) and a
-  copy of ω indexed [i, j].
+- ``solver.vorticity(state, frame="body") -> (x, y, omega)``: a copy of ω indexed [i, j]
+  (counter-clockwise positive) with 1-D body-frame node coordinates, or 2-D wind-tunnel
+  coordinates for ``frame="wind_tunnel"``.
+- ``solver.grid`` (``Grid``: dx, nx, ny, x, y), ``solver.xhat``, ``solver.cfl_limit``,
+  ``solver.kinematic_cfl(alpha, alpha_dot)``.
 
 ``FlowState(t, alpha, alpha_dot, omega, psi)`` (frozen; ``with_time(t)`` re-clocks it).
 

@@ -208,9 +208,21 @@ class PlateSolver:
         worst = max(abs(ca - alpha_dot * y) + abs(sa + alpha_dot * x) for x, y in self._corners)
         return worst * self.params.dt / self.params.dx
 
-    def vorticity(self, state: FlowState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(x̂, ŷ, ω): node coordinates (1-D, body frame) and the vorticity [i, j]."""
-        return self.grid.x, self.grid.y, np.array(state.omega)
+    def vorticity(
+        self, state: FlowState, frame: str = "body"
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(x, y, ω): the vorticity (a copy, indexed [i, j], counter-clockwise positive) and
+        its node coordinates. ``frame="body"``: 1-D x̂, ŷ (the plate on ŷ = 0);
+        ``frame="wind_tunnel"``: 2-D arrays x = x̂ cos α + ŷ sin α, y = −x̂ sin α + ŷ cos α
+        (origin at the pivot; the scalar ω is the same in both frames)."""
+        x, y = self.grid.x, self.grid.y
+        if frame == "wind_tunnel":
+            xx, yy = self.grid.node_coordinates()
+            ca, sa = math.cos(state.alpha), math.sin(state.alpha)
+            x, y = xx * ca + yy * sa, -xx * sa + yy * ca
+        elif frame != "body":
+            raise ValueError(f"frame must be 'body' or 'wind_tunnel', got {frame!r}")
+        return x, y, np.array(state.omega)
 
     # --------------------------------------------- ConstrainedSystem roles
     def _kinematics(self, t: float) -> tuple[float, float]:
