@@ -88,7 +88,7 @@ def run_cell(cfg: SweepConfig, out_dir: str | os.PathLike, command: str = "") ->
     validate(cfg)
     run = RunDir(out_dir)
     status = run.status()
-    label = Path(out_dir).name if cfg.name == "default" else f"{cfg.name}/{Path(out_dir).name}"
+    label = f"{Path(out_dir).parent.name}/{Path(out_dir).name}"
     if status.get("state") == "done" and finals_done(run, cfg):
         log.info("skip %s: done (%s steps)", out_dir, status.get("steps"))
         return status
