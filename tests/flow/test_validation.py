@@ -1,6 +1,13 @@
 """Long validation runs (slow): Wagner, box size, refinement, frame, the paper's Table.
 
-Acceptance items 5 and 6 and the representative-episode check of SPEC §3.
+Acceptance items 5 and 6, the paper's Table (no control and P-control, SPEC §3), the
+steady lift at 10° and a Theodorsen trend check. Values printed (``-s``) on the paper's
+grid when this was written (2026-12-13): c_L(0.3, 0.6, 0.9) = 0.5926, 0.6421, 0.6946
+(3.4, 4.0, 3.0 % below Wagner); box 2× within 0.17 % for t ≤ 0.8; Δx/2 changes c_L(0.6) by
+1.2 %; body frame vs fixed grid 2.1 % (c_L), 1.8 % (c_M); representative ‖c_L‖₁ 0.2477,
+return 58.72; extreme ‖c_L‖₁ 1.246, return −107.7; P-control returns 70.8, 76.7, 74.1, 62.3
+(paper 70.6, 76.5, 73.8, 63.1); steady c_L(10°) 0.728; pitching at k = 0.5, 1: amplitude
+0.86, 0.65 of Theodorsen's, phase 16°, 14° behind.
 """
 
 from __future__ import annotations
@@ -8,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sweep.flow import PlateSolver, PulseParams, SolverParams
+from sweep.flow import FlowState, PlateSolver, PulseParams, SolverParams
 
 from .inertial_reference import InertialPlate
 
@@ -159,3 +166,50 @@ def test_representative_episode_with_proportional_control(
     print(f"P-control K_p = {gain}: return {ret:.2f} (paper {paper_return}), ‖c_L‖₁ {norm:.4f}")
     assert abs(ret - paper_return) < 1.5
     assert abs(norm - paper_norm) < 0.2 * paper_norm
+
+
+def theodorsen_lift(k: float, amplitude: float) -> complex:
+    """Complex c_L amplitude for α = amplitude·e^{iωt} about the midchord (k = ωc/2U):
+    c_L = (π/2)α̇ + 2πC(k)(α + α̇/4)."""
+    from scipy.special import hankel2
+
+    c = hankel2(1, k) / (hankel2(1, k) + 1j * hankel2(0, k))
+    w = 2.0 * k
+    return (np.pi / 2) * 1j * w * amplitude + 2 * np.pi * c * (amplitude + 1j * w * amplitude / 4)
+
+
+def pitching_response(solver: PlateSolver, k: float, amplitude: float, periods: int = 3):
+    """(amplitude, phase in degrees) of c_L over the last period of α = A sin(ωt)."""
+    w, h = 2.0 * k, solver.params.dt
+    steady = solver.steady_state()
+    state = FlowState(0.0, 0.0, amplitude * w, steady.omega, steady.psi)
+    ts, cl = [], []
+    for _ in range(round(periods * 2 * np.pi / w / h)):
+        mid = state.t + 0.5 * h  # piecewise-constant α̈ sampled at the step midpoint
+        state, out = solver.step(state, -amplitude * w * w * np.sin(w * mid))
+        ts.append(out.t)
+        cl.append(out.c_L)
+    ts, cl = np.array(ts), np.array(cl)
+    last = ts > ts[-1] - 2 * np.pi / w
+    basis = np.column_stack([np.sin(w * ts[last]), np.cos(w * ts[last]), np.ones(last.sum())])
+    a, b, _ = np.linalg.lstsq(basis, cl[last], rcond=None)[0]
+    return float(np.hypot(a, b)), float(np.degrees(np.arctan2(b, a)))
+
+
+@pytest.mark.slow
+def test_small_amplitude_pitching_follows_theodorsen_trend(paper_solver):
+    # design notes: Theodorsen's shape and phase with a viscous amplitude reduction at
+    # Re = 200 — a trend check, not a tight tolerance
+    amp = np.radians(2.0)
+    ratios, lags = [], []
+    for k in (0.5, 1.0):
+        sim_amp, sim_phase = pitching_response(paper_solver, k, amp)
+        th = theodorsen_lift(k, amp)
+        ratios.append(sim_amp / abs(th))
+        lags.append(np.degrees(np.angle(th)) - sim_phase)
+        print(
+            f"pitching k = {k}: |c_L| {sim_amp:.4f} vs Theodorsen {abs(th):.4f} "
+            f"(ratio {ratios[-1]:.3f}), phase {sim_phase:.1f}° vs {np.degrees(np.angle(th)):.1f}°"
+        )
+    assert 0.5 < ratios[1] < ratios[0] < 1.0
+    assert all(0.0 < lag < 20.0 for lag in lags)
