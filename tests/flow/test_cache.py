@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from sweep.flow import PlateSolver, SolverParams
 from sweep.flow.cache import load
+from sweep.flow.grid import Grid
 
 
 def test_key_is_stable_and_covers_every_parameter():
@@ -55,3 +57,16 @@ def test_steady_state_matches_a_fresh_impulsive_start(tmp_path, small_params):
     n = round(small_params.steady_t_end / small_params.dt)
     state, _ = solver.run(solver.initial_state(), n)
     assert np.allclose(state.omega, steady.omega, rtol=0, atol=1e-12 * np.abs(state.omega).max())
+
+
+def test_bad_parameters_are_rejected_early():
+    with pytest.raises(ValueError, match="dtype"):
+        SolverParams(dtype="float16")
+    with pytest.raises(ValueError, match="odd"):
+        SolverParams(if_taps=12)
+    with pytest.raises(ValueError, match="pivot"):
+        Grid.from_box((0.1, 1.0), (-0.5, 0.5), 0.015)
+    with pytest.raises(ValueError, match="enlarge the box"):
+        PlateSolver(SolverParams(xlim=(-0.3, 0.3), ylim=(-0.2, 0.2)), cache=False)
+    # list-valued limits (as a config file gives them) are normalised: the params hash
+    assert hash(SolverParams(xlim=[-1.25, 1.5])) == hash(SolverParams())

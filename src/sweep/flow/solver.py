@@ -114,7 +114,7 @@ class PlateSolver:
         self.dtype = p.np_dtype
         self.advection = Advection(self.grid, self.dtype)
         self.forcing = PulseForcing(self.grid, self.dtype)
-        self.xhat = self.ops.xhat
+        self.xhat = _frozen(self.ops.xhat.copy())
         self.ds = self.ops.ds
         n = self.ops.n
         self._r2 = np.empty(2 * n)
