@@ -1,11 +1,10 @@
-"""The launcher on the viscous env: a smoke TD3 run, final evaluation with vorticity
-snapshots, a P-control baseline (slow: the acceptance sweep seed=0-1)."""
+"""The launcher on the viscous env: the smoke TD3 sweep of the acceptance, final evaluation
+with vorticity snapshots, a P-control baseline."""
 
 import csv
 import json
 
 import numpy as np
-import pytest
 
 from sweep.envs.viscous import DEFAULT_VORTICITY_TIMES
 from tests.conftest import launch
@@ -33,11 +32,15 @@ def check_smoke_run(d):
     assert "memory: 4" in (d / "config.yaml").read_text()
 
 
-def test_smoke_run_then_final_evaluation_with_vorticity(runs):
-    r = launch(*SMOKE, f"runs_dir={runs}", "seed=0")
+def test_smoke_sweep_two_seeds_then_final_evaluation_with_vorticity(runs):
+    """Acceptance: ``python -m sweep.launch env=viscous disturbance=two_pulses obs=pressure
+    scale=smoke -m seed=0-1`` end to end (≈ 35 s on two quiet cores, 90 s loaded), then
+    ``python -m sweep.evaluate`` of one run on the representative episode with snapshots."""
+    r = launch(*SMOKE, f"runs_dir={runs}", "-m", "seed=0-1", timeout=900)
     assert r.returncode == 0, r.stderr[-3000:]
+    for seed in (0, 1):
+        check_smoke_run(runs / "default" / CELL / f"seed_{seed}")
     d = runs / "default" / CELL / "seed_0"
-    check_smoke_run(d)
     r = launch(
         f"run={d}",
         "disturbance=representative",
@@ -63,17 +66,6 @@ def test_smoke_run_then_final_evaluation_with_vorticity(runs):
         assert np.isfinite(v["omega"]).all()
 
 
-@pytest.mark.slow
-def test_acceptance_smoke_sweep_two_seeds(runs):
-    """``python -m sweep.launch env=viscous disturbance=two_pulses obs=pressure scale=smoke
-    -m seed=0-1`` end to end (≈ 1.5 min on two shared cores)."""
-    r = launch(*SMOKE, f"runs_dir={runs}", "-m", "seed=0-1", timeout=900)
-    assert r.returncode == 0, r.stderr[-3000:]
-    for seed in (0, 1):
-        check_smoke_run(runs / "default" / CELL / f"seed_{seed}")
-
-
-@pytest.mark.slow
 def test_p_control_baseline(runs):
     r = launch("env=viscous", "agent=proportional", "agent.gain=0.5", "scale=smoke",
                f"runs_dir={runs}", "progress=log")  # fmt: skip
