@@ -308,3 +308,12 @@ def test_vorticity_snapshots_on_request():
     env.reset(seed=0)
     _, _, w = env.unwrapped.vorticity()
     np.testing.assert_allclose(v["omega"][0], w.T.astype(np.float32), rtol=1e-6, atol=1e-6)
+
+
+def test_solver_blow_up_ends_the_episode_as_a_violation():
+    """The text's forcing (28–42× the code's impulse) runs away at Δt_s = 0.006 (SPEC §3)."""
+    env = make_env("viscous", disturbance="representative", forcing="paper_text")
+    steps = run_episode(env)
+    obs, r, term, trunc, info = steps[-1]
+    assert term and not trunc and info["diverged"] == 1.0 and len(steps) < 30
+    assert r < -99.0 and np.isfinite(obs).all()
