@@ -47,11 +47,23 @@ def worker(threads: int, steps: int, warmup: int, seed: int) -> None:
 
     timer = Timer()
     model = TD3(
-        "MlpPolicy", env, learning_rate=1e-3, buffer_size=1_000_000, learning_starts=warmup,
-        batch_size=256, tau=0.005, gamma=0.98, train_freq=(1, "episode"), gradient_steps=-1,
-        policy_delay=2, target_policy_noise=0.1, target_noise_clip=0.5,
+        "MlpPolicy",
+        env,
+        learning_rate=1e-3,
+        buffer_size=1_000_000,
+        learning_starts=warmup,
+        batch_size=256,
+        tau=0.005,
+        gamma=0.98,
+        train_freq=(1, "episode"),
+        gradient_steps=-1,
+        policy_delay=2,
+        target_policy_noise=0.1,
+        target_noise_clip=0.5,
         action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)),
-        policy_kwargs={"net_arch": [400, 300]}, seed=seed, device="cpu",
+        policy_kwargs={"net_arch": [400, 300]},
+        seed=seed,
+        device="cpu",
     )
     model.learn(warmup + steps, callback=timer)
     rate = (model.num_timesteps - warmup) / (time.perf_counter() - timer.t0)
@@ -64,7 +76,9 @@ def spawn(threads: int, steps: int, warmup: int, seed: int) -> subprocess.Popen:
         env["OMP_NUM_THREADS"] = str(threads)
     return subprocess.Popen(
         [sys.executable, __file__, "--worker", str(threads), str(steps), str(warmup), str(seed)],
-        stdout=subprocess.PIPE, text=True, env=env,
+        stdout=subprocess.PIPE,
+        text=True,
+        env=env,
     )
 
 
@@ -94,8 +108,11 @@ def main() -> None:
         single.append(a["steps_per_s"])
         parallel.append(sum(x["steps_per_s"] for x in b))
         ratios.append(parallel[-1] / single[-1])
-        print(f"repeat {r}: A {single[-1]:.1f} steps/s ({a['threads']} threads), "
-              f"B {parallel[-1]:.1f} steps/s ({cores} x 1 thread)", flush=True)
+        print(
+            f"repeat {r}: A {single[-1]:.1f} steps/s ({a['threads']} threads), "
+            f"B {parallel[-1]:.1f} steps/s ({cores} x 1 thread)",
+            flush=True,
+        )
     print(f"A  one process, default threads:     {statistics.median(single):.1f} steps/s")
     print(f"B  {cores} single-thread processes (sum): {statistics.median(parallel):.1f} steps/s")
     print(f"B / A:                                {statistics.median(ratios):.2f}")

@@ -22,8 +22,9 @@ def main() -> None:
     print(f"{'controller':>14} {'disturbance':>11} {'median':>8} {'min':>8} {'max':>8}")
     for dist in ("smooth", "impulsive"):
         for name in ("none", "lqg", "lqg_designed"):
-            recs, _ = evaluate(make_controller(name), dict(env="wagner", disturbance=dist),
-                               range(args.episodes))
+            recs, _ = evaluate(
+                make_controller(name), dict(env="wagner", disturbance=dist), range(args.episodes)
+            )
             r = np.array([x["return"] for x in recs])
             print(f"{name:>14} {dist:>11} {np.median(r):8.1f} {r.min():8.1f} {r.max():8.1f}")
 

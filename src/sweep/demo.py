@@ -34,16 +34,40 @@ def main() -> int:
     py = sys.executable
     t0 = time.perf_counter()
     try:
-        step("TD3, smoke scale: 2 observation sets x 2 seeds",
-             [py, "-m", "sweep.launch", "experiment=demo", f"runs_dir={args.runs}",
-              "launcher=joblib", "progress=log", "-m"])
-        step("baselines: no control and the paper's LQG",
-             [py, "-m", "sweep.launch", "experiment=demo", f"runs_dir={args.runs}",
-              "-m", "agent=none,lqg", "obs=no_wake", "seed=0"])
-        step("impulse response with LQG output feedback",
-             [py, "-m", "sweep.launch", "experiment=wagner_responses", f"runs_dir={args.runs}"])
-        step("figures and tables",
-             [py, "-m", "analysis", "--runs", args.runs, "--out", args.figures])
+        step(
+            "TD3, smoke scale: 2 observation sets x 2 seeds",
+            [
+                py,
+                "-m",
+                "sweep.launch",
+                "experiment=demo",
+                f"runs_dir={args.runs}",
+                "launcher=joblib",
+                "progress=log",
+                "-m",
+            ],
+        )
+        step(
+            "baselines: no control and the paper's LQG",
+            [
+                py,
+                "-m",
+                "sweep.launch",
+                "experiment=demo",
+                f"runs_dir={args.runs}",
+                "-m",
+                "agent=none,lqg",
+                "obs=no_wake",
+                "seed=0",
+            ],
+        )
+        step(
+            "impulse response with LQG output feedback",
+            [py, "-m", "sweep.launch", "experiment=wagner_responses", f"runs_dir={args.runs}"],
+        )
+        step(
+            "figures and tables", [py, "-m", "analysis", "--runs", args.runs, "--out", args.figures]
+        )
     except subprocess.CalledProcessError as exc:
         print(f"demo failed at: {' '.join(map(str, exc.cmd))}", file=sys.stderr)
         return exc.returncode or 1
