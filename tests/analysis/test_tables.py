@@ -14,7 +14,8 @@ from analysis import tables
 
 from . import fixture_runs as fx
 
-PAPER = Path(__file__).resolve().parents[3] / "shared" / "paper" / "main.tex"
+# The viscous Table's tabular, copied verbatim from the paper's main.tex.
+PAPER = Path(__file__).resolve().parent / "data" / "paper_table.tex"
 METRICS = ("return", "cl_l1", "alpha_ddot_l1", "power_mean")
 
 
@@ -36,8 +37,6 @@ def _paper_rows() -> list[list[tuple[float, float | None]]]:
 
 
 def test_hard_coded_paper_values_match_main_tex():
-    if not PAPER.exists():
-        pytest.skip("paper/main.tex not available")
     rows = _paper_rows()
     assert len(rows) == 8
     keys = [k for k, _ in tables.TABLE_ROWS]
