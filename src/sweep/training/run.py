@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from omegaconf import OmegaConf
+from stable_baselines3.common.logger import Logger
 
 from sweep.config import SweepConfig, cell, env_spec, validate
 from sweep.controllers import PolicyController
@@ -161,6 +162,9 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
         model.load_replay_buffer(run.replay_buffer)
         model.set_random_seed(cfg.seed + latest)  # a fresh, reproducible stream after resume
         start = latest
+    # SB3's default logger makes a folder under /tmp at every learn(); our logs are the
+    # run folder's CSV files.
+    model.set_logger(Logger(folder=None, output_formats=[]))
     run.write_status(
         state="running",
         steps=start,
