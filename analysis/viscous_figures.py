@@ -192,6 +192,12 @@ def _best_vorticity_run(data: RunData, select: Selector, label: str) -> str | No
     return best[0] if best else None
 
 
+def _snapshot_at(snap: dict, t: float, tol: float = 0.02) -> int | None:
+    """Index of the snapshot taken within ``tol`` of time t, if any."""
+    k = int(abs(snap["t"] - t).argmin())
+    return k if abs(snap["t"][k] - t) <= tol else None
+
+
 def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Vorticity contours at the snapshot times: best RL filled, no control black dotted; the
     plate in white (no control) and dark grey (RL)."""
@@ -220,14 +226,15 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
             layout="constrained",
         )
         for j, (label, rl, none) in enumerate(columns):
-            ref = rl if rl is not None else none
+            # Rows follow the longer record: an RL episode that ended on a constraint
+            # still leaves the no-control snapshots of the later rows.
+            ref = max((v for v in (rl, none) if v is not None), key=lambda v: len(v["t"]))
             for i, t in enumerate(ref["t"]):
                 ax = axes[i, j]
-                if rl is not None:
-                    plots.vorticity(rl, i, ax, filled=True, plate_color=DARK_GREY)
+                if rl is not None and (k := _snapshot_at(rl, t)) is not None:
+                    plots.vorticity(rl, k, ax, filled=True, plate_color=DARK_GREY)
                     filled = ax.collections[-1] if ax.collections else filled
-                if none is not None:
-                    k = int(abs(none["t"] - t).argmin())
+                if none is not None and (k := _snapshot_at(none, t)) is not None:
                     plots.vorticity(none, k, ax, filled=False, plate_color="white")
                     ax.lines[-1].set_path_effects(white)
                 box = {"facecolor": "white", "edgecolor": "none", "pad": 1.0}
