@@ -41,9 +41,11 @@ demo: $(STAMP) ## small Wagner sweep + baselines + final evaluations + figures (
 figures: $(STAMP) ## every figure and table of the paper whose runs exist
 	$(BIN)/python -m analysis --runs $(RUNS) --out $(FIGS)
 
-bench: $(STAMP) ## benchmarks (print steps/s and ms per step)
+bench: $(STAMP) ## benchmarks (print steps/s and ms per step; ≈ 10 minutes)
 	$(BIN)/python bench/bench_wagner.py
 	$(BIN)/python bench/bench_solver.py
+	$(BIN)/python bench/bench_viscous_env.py
+	$(BIN)/python bench/bench_train.py
 
 clean: ## remove caches (keeps .venv and runs)
 	rm -rf .pytest_cache .ruff_cache $$(find . -name __pycache__ -not -path './.venv/*')
