@@ -71,11 +71,15 @@ class CheckpointEvalCallback(BaseCallback):
         model.save(run.checkpoint_path(step))
         tmp = run.checkpoints / ".replay_buffer.tmp.pkl"
         model.save_replay_buffer(tmp)
-        os.replace(tmp, run.replay_buffer)
+        os.replace(tmp, run.replay_buffer(step))
         previous = run.latest_checkpoint()
+        # The marker commits the checkpoint; only then is the previous one dropped, so a
+        # kill at any instant leaves a model and the buffer saved with it.
         run.mark_checkpoint(step, self.clock())
-        if previous is not None and previous != step and not self._keep(previous):
-            run.checkpoint_path(previous).unlink(missing_ok=True)
+        if previous is not None and previous != step:
+            run.replay_buffer(previous).unlink(missing_ok=True)
+            if not self._keep(previous):
+                run.checkpoint_path(previous).unlink(missing_ok=True)
         rows = self.evaluate_fn(model, step)
         append_rows(run.evaluations, EVAL_COLUMNS, rows)
         self.last_step = step

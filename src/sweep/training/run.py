@@ -159,7 +159,7 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
         truncate_rows(run.evaluations, EVAL_COLUMNS, lambda r: int(r["step"]) <= latest)
         truncate_rows(run.train_episodes, TRAIN_COLUMNS, lambda r: int(r["step"]) <= latest)
         model = TD3.load(run.checkpoint_path(latest), env=env, device="cpu")
-        model.load_replay_buffer(run.replay_buffer)
+        model.load_replay_buffer(run.replay_buffer(latest))
         model.set_random_seed(cfg.seed + latest)  # a fresh, reproducible stream after resume
         start = latest
     # SB3's default logger makes a folder under /tmp at every learn(); our logs are the

@@ -166,9 +166,9 @@ class RunDir:
     def checkpoint_path(self, step: int) -> Path:
         return self.checkpoints / f"model_{step}.zip"
 
-    @property
-    def replay_buffer(self) -> Path:
-        return self.checkpoints / "replay_buffer.pkl"
+    def replay_buffer(self, step: int) -> Path:
+        """The replay buffer saved with the checkpoint at ``step`` (only the latest is kept)."""
+        return self.checkpoints / f"replay_buffer_{step}.pkl"
 
     @property
     def latest_marker(self) -> Path:
@@ -180,7 +180,7 @@ class RunDir:
             step = int(json.loads(self.latest_marker.read_text())["step"])
         except (OSError, ValueError, KeyError):
             return None
-        ok = self.checkpoint_path(step).exists() and self.replay_buffer.exists()
+        ok = self.checkpoint_path(step).exists() and self.replay_buffer(step).exists()
         return step if ok else None
 
     def mark_checkpoint(self, step: int, wall_time: float) -> None:
