@@ -60,6 +60,14 @@ class Forcing:
     amp_x_max: float
     normalisation: str
 
+    def pulse(
+        self, y0: float, sigma_x: float, sigma_y: float, t0: float, amp_x: float, amp_y: float
+    ) -> PulseParams:
+        """One pulse of this forcing (its x₀, σ_t and normalisation)."""
+        return PulseParams(
+            self.x0, y0, sigma_x, sigma_y, t0, self.sigma_t, amp_x, amp_y, self.normalisation
+        )
+
 
 FORCING = {
     "authors_code": Forcing("authors_code", -1.0, 0.02, 2.0, "authors_code"),
@@ -167,7 +175,7 @@ class RandomPulses:
             ay = rng.uniform(*r.amp_y_bounds(y0))
             if j > 0:
                 t0 += rng.uniform(0.0, r.max_delay)
-            pulses.append(PulseParams(f.x0, y0, sx, sy, t0, f.sigma_t, ax, ay, f.normalisation))
+            pulses.append(f.pulse(y0, sx, sy, t0, ax, ay))
         return tuple(pulses)
 
 
@@ -181,20 +189,7 @@ def representative(
     ay = 0.5 * sum(ranges.amp_y_bounds(y0))
     t0s = (ranges.first_t0, ranges.first_t0 + 0.5 * ranges.max_delay)
     return FixedPulses(
-        tuple(
-            PulseParams(
-                forcing.x0,
-                y0,
-                sigma,
-                sigma,
-                t0,
-                forcing.sigma_t,
-                0.5 * forcing.amp_x_max,
-                ay,
-                forcing.normalisation,
-            )
-            for t0 in t0s
-        )
+        tuple(forcing.pulse(y0, sigma, sigma, t0, 0.5 * forcing.amp_x_max, ay) for t0 in t0s)
     )
 
 
@@ -208,19 +203,7 @@ def extreme(
     for t0, y0 in ((0.5, ranges.y0[0]), (0.8, ranges.y0[1]), (1.1, ranges.y0[0])):
         lo, hi = ranges.amp_y_bounds(y0)
         ay = hi if abs(hi) >= abs(lo) else lo
-        out.append(
-            PulseParams(
-                forcing.x0,
-                y0,
-                sigma,
-                sigma,
-                t0,
-                forcing.sigma_t,
-                forcing.amp_x_max,
-                ay,
-                forcing.normalisation,
-            )
-        )
+        out.append(forcing.pulse(y0, sigma, sigma, t0, forcing.amp_x_max, ay))
     return FixedPulses(tuple(out))
 
 
@@ -293,10 +276,7 @@ def make_pulse_disturbance(
     else:
         dist = RandomPulses(RANDOM_PULSES[name], f, ranges)
         # the extremes of the ranges must fit in the box too
-        corners = [
-            PulseParams(f.x0, y0, ranges.sigma[0], ranges.sigma[0], 0.0, f.sigma_t, 0, 0)
-            for y0 in ranges.y0
-        ]
+        corners = [f.pulse(y0, ranges.sigma[0], ranges.sigma[0], 0.0, 0.0, 0.0) for y0 in ranges.y0]
         for p in corners:
             check_pulse(p, xlim, ylim, f"disturbance {name!r} (pulse_ranges.y0 = {ranges.y0})")
         return dist
