@@ -60,8 +60,6 @@ def evaluate(
     if batched is None:
         batched = name == "wagner"
     if batched:
-        if name != "wagner":
-            raise ValueError(f"batched evaluation exists for env='wagner' only, not {name!r}")
         return evaluate_batched(controller, spec, seeds, terminate_on_lift, series)
     return evaluate_sequential(controller, spec, seeds, terminate_on_lift, series)
 

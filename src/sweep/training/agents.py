@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from sweep.config import SweepConfig, env_spec
-from sweep.controllers import PolicyController, make_controller
+from sweep.controllers import make_controller
 from sweep.evaluation import spec_lift_index
 
 
@@ -54,7 +54,3 @@ def baseline_controller(cfg: SweepConfig):
     """The baseline controller of a cell (``agent`` none | lqg | lqg_designed | proportional)."""
     kw = {"gain": cfg.agent.gain} if cfg.agent.gain is not None else {}
     return make_controller(cfg.agent.name, spec_lift_index(env_spec(cfg)), **kw)
-
-
-def policy_controller(model) -> PolicyController:
-    return PolicyController(model)
