@@ -12,7 +12,7 @@ import argparse
 import numpy as np
 
 from sweep.controllers import make_controller
-from sweep.evaluation import evaluate
+from sweep.rollouts import evaluate
 
 
 def main() -> None:

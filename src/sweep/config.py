@@ -13,7 +13,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
-from sweep.validation import ConfigError
+from sweep.config_errors import ConfigError
 
 
 @dataclass
@@ -142,7 +142,7 @@ def validate(cfg: SweepConfig) -> None:
 
 
 def env_spec(cfg: SweepConfig, disturbance: str | None = None, **extra: Any) -> dict[str, Any]:
-    """The plain env spec (see sweep.evaluation) of a cell, optionally on another disturbance."""
+    """The plain env spec (see sweep.rollouts) of a cell, optionally on another disturbance."""
     spec = {"env": cfg.env.name, "memory": cfg.memory, **cfg.env.kwargs}
     spec.update(obs=cfg.obs.name, **cfg.obs.kwargs)
     spec.update(disturbance=disturbance or cfg.disturbance.name, fidelity=cfg.fidelity.name)

@@ -1,125 +1,21 @@
-"""Final evaluation of a run folder (a trained TD3 run or a baseline).
+"""``python -m sweep.evaluate``: final evaluation of run folders from the command line.
 
     python -m sweep.evaluate run=<folder or glob> disturbance=smooth episodes=1000
         [checkpoint=latest|<step>] [series=3] [terminate_on_lift=false] [seed_base=2000000]
 
-Runs ``episodes`` deterministic episodes at the fixed seeds seed_base + i (the same for
-every policy and cell, so comparisons are paired), lift termination off unless asked,
-batched for the Wagner env, and writes ``final/<label>/episodes.csv``, ``series.csv`` (the
-first ``series`` episodes) and ``meta.json`` under the run folder (docs/run-folder.md).
+The writer is :func:`sweep.training.final.final_evaluate` (docs/run-folder.md, ``final/``).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import glob
-import json
 import sys
-import time
-from pathlib import Path
 from typing import Any
 
-from omegaconf import OmegaConf
-
-from sweep.config import SweepConfig, env_spec
-from sweep.training.rundir import EPISODE_COLUMNS, RunDir, atomic_write_text, csv_text
-from sweep.validation import ConfigError
-
-
-def final_label(disturbance: str, terminate_on_lift: bool = False) -> str:
-    return disturbance + ("-terminate" if terminate_on_lift else "")
-
-
-def load_run_config(run: RunDir) -> SweepConfig:
-    if not run.config.exists():
-        raise ConfigError(f"{run.path} is not a run folder: it has no config.yaml")
-    raw = OmegaConf.load(run.config)
-    raw.pop("cell", None)
-    return OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(SweepConfig), raw))
-
-
-def load_controller(run: RunDir, cfg: SweepConfig, checkpoint: str | int = "latest"):
-    """(controller, checkpoint step or None) of a run: its baseline or its TD3 policy."""
-    from sweep.controllers import PolicyController
-    from sweep.training.agents import baseline_controller
-
-    if cfg.agent.name != "td3":
-        return baseline_controller(cfg), None
-    from stable_baselines3 import TD3
-
-    if checkpoint == "latest":
-        if run.model.exists():
-            path, step = run.model, int(run.status().get("steps", cfg.total_steps))
-        else:
-            step = run.latest_checkpoint()
-            if step is None:
-                raise ConfigError(f"{run.path} has no model.zip and no complete checkpoint yet")
-            path = run.checkpoint_path(step)
-    else:
-        step = int(checkpoint)
-        path = run.checkpoint_path(step)
-        if not path.exists():
-            have = ", ".join(map(str, run.saved_checkpoints())) or "none"
-            raise ConfigError(f"no checkpoint at step {step} in {run.path}; saved: {have}")
-    return PolicyController(TD3.load(path, device="cpu")), step
-
-
-def final_evaluate(
-    run_path: str | Path,
-    disturbance: str,
-    episodes: int,
-    series: int = 3,
-    terminate_on_lift: bool = False,
-    vorticity: bool = False,
-    seed_base: int = 2_000_000,
-    checkpoint: str | int = "latest",
-    skip_existing: bool = False,
-) -> Path:
-    """Evaluate one run folder; returns the output folder ``final/<label>``."""
-    from sweep.evaluation import evaluate
-
-    run = RunDir(run_path)
-    cfg = load_run_config(run)
-    out = run.final / final_label(disturbance, terminate_on_lift)
-    if skip_existing and (out / "episodes.csv").exists():
-        return out
-    controller, step = load_controller(run, cfg, checkpoint)
-    seeds = [seed_base + i for i in range(episodes)]
-    spec = env_spec(cfg, disturbance)
-    if vorticity and cfg.env.name == "viscous":
-        spec["record_vorticity"] = True
-    t0 = time.perf_counter()
-    records, all_series = evaluate(controller, spec, seeds, terminate_on_lift, series)
-    rows = [
-        {
-            **{k: v for k, v in r.items() if k != "seed"},
-            "episode_seed": r["seed"],
-            "eval_disturbance": disturbance,
-        }
-        for r in records
-    ]
-    atomic_write_text(out / "episodes.csv", csv_text(EPISODE_COLUMNS, rows, header=True))
-    long_rows, cols = [], ["seed", "k"]
-    for seed, s in zip(seeds, all_series, strict=False):
-        keys = [k for k in s if getattr(s[k], "ndim", 0) == 1]
-        cols += [k for k in keys if k not in cols]
-        for k in range(len(s["t"])):
-            long_rows.append({"seed": seed, "k": k, **{key: float(s[key][k]) for key in keys}})
-    atomic_write_text(out / "series.csv", csv_text(cols, long_rows, header=True))
-    if vorticity and all_series and "vorticity" in all_series[0]:
-        import numpy as np
-
-        np.savez_compressed(out / "vorticity.npz", **all_series[0]["vorticity"])
-    meta = {
-        "eval_disturbance": disturbance,
-        "episodes": episodes,
-        "first_seed": seed_base,
-        "terminate_on_lift": terminate_on_lift,
-        "checkpoint_step": step,
-        "wall_time": round(time.perf_counter() - t0, 3),
-    }
-    atomic_write_text(out / "meta.json", json.dumps(meta, indent=2) + "\n")
-    return out
+from sweep.config_errors import ConfigError
+from sweep.training.final import final_evaluate, load_run_config
+from sweep.training.rundir import RunDir
 
 
 @dataclasses.dataclass

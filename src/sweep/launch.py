@@ -19,7 +19,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from sweep.config import register
-from sweep.validation import ConfigError
+from sweep.config_errors import ConfigError
 
 CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
 RANGE_KEYS = ("seed",)  # integer keys whose A-B values are ranges (never dates or paths)

@@ -11,7 +11,7 @@ from sweep.controllers.lqg import (
     designed_lqg,
     paper_lqg,
 )
-from sweep.evaluation import evaluate
+from sweep.rollouts import evaluate
 
 
 @pytest.mark.parametrize("make", [paper_lqg, designed_lqg])

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
+from sweep.config_errors import ConfigError
 from sweep.controllers.base import NoControl, Proportional, lift_index
 from sweep.envs import make_env
 from sweep.envs.pulses import (
@@ -17,9 +18,8 @@ from sweep.envs.pulses import (
     make_pulse_disturbance,
 )
 from sweep.envs.viscous import ViscousEnvParams, reward, violations
-from sweep.evaluation import evaluate
 from sweep.flow import PulseParams
-from sweep.validation import ConfigError
+from sweep.rollouts import evaluate
 
 TAU = 0.03
 

@@ -8,9 +8,9 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from sweep.config import SweepConfig, cell_dir, env_spec, register, validate
+from sweep.config_errors import ConfigError
 from sweep.launch import CONF_DIR
 from sweep.training.agents import td3_kwargs
-from sweep.validation import ConfigError
 
 register()
 GROUPS = ("env", "disturbance", "obs", "agent", "scale", "fidelity", "launcher", "experiment")

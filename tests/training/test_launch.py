@@ -10,8 +10,8 @@ import time
 
 import pytest
 
+from sweep.config_errors import ConfigError
 from sweep.launch import expand_ranges, hoist_multirun
-from sweep.validation import ConfigError
 from tests.conftest import ROOT, launch
 
 SMOKE = (

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from sweep.config_errors import check_choice
 from sweep.controllers.base import (
     Controller,
     NoControl,
@@ -10,7 +11,6 @@ from sweep.controllers.base import (
     lift_index,
 )
 from sweep.controllers.lqg import LQGWeights, designed_lqg, paper_lqg
-from sweep.validation import check_choice
 
 BASELINES = ("none", "lqg", "lqg_designed", "proportional")
 

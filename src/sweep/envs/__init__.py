@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import gymnasium as gym
 
+from sweep.config_errors import check_choice, check_positive_int
 from sweep.envs.memory import MemoryWrapper
 from sweep.envs.wagner import WagnerEnv, WagnerEnvParams
-from sweep.validation import check_choice, check_positive_int
 
 ENVS = ("wagner", "viscous")
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sweep.validation import check_choice
+from sweep.config_errors import check_choice
 
 HDDOT_SCALE = 0.01  # the paper's s_ḧ
 SMOOTH_AMPLITUDES = ("n", "n+1")  # paper text: D_n/n; authors' code: D_n/(n+1)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sweep.validation import ConfigError, check_choice
+from sweep.config_errors import ConfigError, check_choice
 
 WAGNER_OBS = ("no_wake", "pressure", "full_wake")
 VISCOUS_OBS = ("no_wake", "pressure")

@@ -33,8 +33,8 @@ from typing import Any
 
 import numpy as np
 
+from sweep.config_errors import ConfigError, check_choice
 from sweep.flow import PulseParams
-from sweep.validation import ConfigError, check_choice
 
 FORCINGS = ("authors_code", "paper_text")
 VISCOUS_DISTURBANCES = (

@@ -49,15 +49,15 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sweep.config_errors import ConfigError, check_choice, check_positive_int
 from sweep.envs.observations import VISCOUS_SENSORS, viscous_observation_set
+from sweep.envs.pomdp import FIDELITIES, check_action
 from sweep.envs.pulses import (
     FORCINGS,
     VISCOUS_DISTURBANCES,
     make_pulse_disturbance,
 )
-from sweep.envs.wagner import FIDELITIES, check_action
 from sweep.flow import FlowState, PlateSolver, SolverDiverged, SolverParams, StepOutput
-from sweep.validation import ConfigError, check_choice, check_positive_int
 
 log = logging.getLogger(__name__)
 

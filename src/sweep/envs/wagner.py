@@ -15,7 +15,6 @@ from one product [x_k, u_k] @ M — one code path for B = 1 and B = 1000.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import gymnasium as gym
@@ -23,15 +22,14 @@ import numpy as np
 
 from sweep.aero.wagner import I_ADOT, I_AEFF, I_ALPHA, I_W1, I_W2, WagnerModel, WagnerParams
 from sweep.batch import rows_times
+from sweep.config_errors import check_choice
 from sweep.envs.disturbances import make_disturbance
 from sweep.envs.observations import (
     WAGNER_PRESSURE_SCALE,
     WAGNER_SENSORS,
     wagner_observation_set,
 )
-from sweep.validation import check_choice
-
-FIDELITIES = ("paper", "authors_code")
+from sweep.envs.pomdp import FIDELITIES, check_action
 
 
 @dataclass(frozen=True)
@@ -185,25 +183,3 @@ class WagnerEnv(gym.Env):
             k >= self.params.n_steps,
             info,
         )
-
-
-def check_action(action, n: int) -> np.ndarray:
-    """Actions as float64 (n,), clipped to [−1, 1]; wrong shapes and NaNs are errors."""
-    a = np.asarray(action, dtype=np.float64)
-    if a.size != n or (a.ndim > 1 and a.shape != (n, 1)):
-        raise ValueError(
-            f"action must have shape ({n},) or ({n}, 1) (one value in [-1, 1] per episode); "
-            f"got shape {a.shape}"
-        )
-    if n == 1:  # the gymnasium hot path: scalar checks are ~10x cheaper than ufuncs
-        v = float(a.flat[0])
-        if not math.isfinite(v):
-            raise ValueError(f"action must be finite, got {v}")
-        a = np.empty(1)
-        a[0] = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
-        return a
-    a = a.reshape(n)
-    if not np.all(np.isfinite(a)):
-        bad = np.flatnonzero(~np.isfinite(a))
-        raise ValueError(f"actions must be finite; non-finite at episodes {bad[:10].tolist()}")
-    return np.clip(a, -1.0, 1.0)

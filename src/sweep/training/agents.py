@@ -9,7 +9,7 @@ import numpy as np
 
 from sweep.config import SweepConfig, env_spec
 from sweep.controllers import make_controller
-from sweep.evaluation import spec_lift_index
+from sweep.rollouts import spec_lift_index
 
 
 def td3_kwargs(cfg: SweepConfig) -> dict[str, Any]:

@@ -19,7 +19,7 @@ from stable_baselines3.common.logger import Logger
 from sweep.config import SweepConfig, cell, env_spec, validate
 from sweep.controllers import PolicyController
 from sweep.envs import make_env
-from sweep.evaluation import evaluate
+from sweep.rollouts import evaluate
 from sweep.training.agents import baseline_controller, make_td3
 from sweep.training.callbacks import (
     CheckpointEvalCallback,
@@ -27,6 +27,7 @@ from sweep.training.callbacks import (
     ProgressCallback,
     TrainEpisodeLog,
 )
+from sweep.training.final import final_evaluate, final_label
 from sweep.training.rundir import (
     EVAL_COLUMNS,
     TRAIN_COLUMNS,
@@ -76,8 +77,6 @@ def write_config(run: RunDir, cfg: SweepConfig, command: str) -> None:
 
 
 def finals_done(run: RunDir, cfg: SweepConfig) -> bool:
-    from sweep.evaluate import final_label
-
     return all(
         (run.final / final_label(fe.disturbance, fe.terminate_on_lift) / "episodes.csv").exists()
         for fe in cfg.final_evals
@@ -107,8 +106,6 @@ def run_cell(cfg: SweepConfig, out_dir: str | os.PathLike, command: str = "") ->
         else:
             status = _baseline(cfg, run)
     if cfg.final_evals:
-        from sweep.evaluate import final_evaluate
-
         for fe in cfg.final_evals:
             final_evaluate(
                 run.path,

@@ -24,7 +24,8 @@ from gymnasium.utils import seeding
 from sweep.controllers.base import Controller, lift_index
 from sweep.envs import make_env
 from sweep.envs.memory import push
-from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP, check_action
+from sweep.envs.pomdp import check_action
+from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP
 
 RECORD_KEYS = ("seed", "return", "length", "cl_l1", "alpha_ddot_l1", "mean_abs_cl", "terminated")
 SERIES_KEYS = ("t", "h_ddot", "alpha_ddot", "alpha", "alpha_dot", "c_L")

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sweep.controllers import make_controller
-from sweep.evaluation import RECORD_KEYS, evaluate, spec_lift_index
+from sweep.rollouts import RECORD_KEYS, evaluate, spec_lift_index
 
 
 @pytest.mark.parametrize(
