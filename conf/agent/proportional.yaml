@@ -1,4 +1,6 @@
-# a = -gain * (lift observation).
+# Proportional feedback on the delayed, scaled lift observation: a = −gain·c_L/s_L.
+_target_: sweep.controllers.Proportional
 name: proportional
-gain: 0.5
 label: proportional-${.gain}
+envs: [wagner, viscous]
+gain: 0.5

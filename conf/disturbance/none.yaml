@@ -1,3 +1,5 @@
+# No disturbance (tests, step responses), for either env.
+_target_: sweep.envs.pomdp.no_disturbance
 name: none
-env: wagner
+envs: [wagner, viscous]
 eval: [none]

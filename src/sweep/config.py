@@ -1,70 +1,73 @@
 """Structured-config schema of the launcher: every value typed, typos fail at composition.
 
 The YAML groups under ``conf/`` fill these dataclasses (``conf/config.yaml`` links the
-root to :class:`SweepConfig` through its defaults list). Only ``sweep.launch`` sees a
-``DictConfig``; it converts it to these plain objects with ``OmegaConf.to_object``.
+root to :class:`SweepConfig` through its defaults list). The groups that build objects
+(``disturbance``, ``obs``, ``agent``; :mod:`sweep.components`) are free mappings — a
+constructor's parameters are whatever its YAML file holds — wrapped in :class:`Option`.
+Only ``sweep.launch`` sees a ``DictConfig``; it converts it to these plain objects.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
+from sweep.components import build, check_fits, parameters
 from sweep.config_errors import ConfigError
+
+
+class Option:
+    """A built group's choice: its config node, with the metadata as attributes."""
+
+    def __init__(self, group: str, node: Mapping[str, Any]) -> None:
+        self.group = group
+        self.node = dict(node)
+        if "name" not in self.node:
+            raise ConfigError(f"the {group} option {self.node!r} has no name")
+
+    @property
+    def name(self) -> str:
+        return str(self.node["name"])
+
+    @property
+    def label(self) -> str:
+        return str(self.node.get("label", self.name))
+
+    @property
+    def eval(self) -> list[str]:
+        return list(self.node.get("eval", [self.name]))
+
+    @property
+    def trained(self) -> bool:
+        return bool(self.node.get("trained", False))
+
+    @property
+    def params(self) -> dict[str, Any]:
+        return parameters(self.node)
+
+    def get(self, key: str, default: Any = None) -> Any:
+        return self.node.get(key, default)
+
+    def check_fits(self, env: str) -> None:
+        check_fits(self.group, self.node, env)
+
+    def build(self, **context: Any) -> Any:
+        return build(self.node, **context)
 
 
 @dataclass
 class EnvConf:
     name: str = MISSING  # wagner | viscous
-    kwargs: dict[str, Any] = field(default_factory=dict)  # constructor keyword arguments
+    kwargs: dict[str, Any] = field(default_factory=dict)  # every constant of the POMDP
     budget: dict[str, dict[str, int]] = field(default_factory=dict)  # per scale
-    obs_allowed: list[str] = field(default_factory=list)
     default_memory: int = 1
-
-
-@dataclass
-class DisturbanceConf:
-    name: str = MISSING
-    env: str = MISSING  # the env it belongs to
-    eval: list[str] = MISSING  # checkpoint-evaluation disturbances of a cell trained on it
-    kwargs: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass
-class ObsConf:
-    name: str = MISSING
-    kwargs: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass
-class TD3Conf:
-    """Exactly the SB3 ``TD3`` constructor arguments (SPEC §4); see training.agents."""
-
-    policy: str = "MlpPolicy"
-    net_arch: list[int] = field(default_factory=lambda: [400, 300])
-    learning_rate: float = 1e-3
-    buffer_size: int = 1_000_000
-    learning_starts: int = 10_000
-    batch_size: int = 256
-    tau: float = 0.005
-    gamma: float = 0.98
-    train_freq: list[Any] = field(default_factory=lambda: [1, "episode"])
-    gradient_steps: int = -1
-    policy_delay: int = 2
-    target_policy_noise: float = 0.1
-    target_noise_clip: float = 0.5
-    action_noise_std: float = 0.1
-
-
-@dataclass
-class AgentConf:
-    name: str = MISSING  # td3 | none | lqg | lqg_designed | proportional
-    label: str = MISSING  # as in the run folder's path
-    gain: float | None = None  # proportional control
-    td3: TD3Conf | None = None
+    pressure_sensors: list[float] = field(default_factory=list)  # obs=pressure's default
+    pressure_scale: float = 1.0
+    pulse_ranges: dict[str, Any] = field(default_factory=dict)  # viscous random pulses
 
 
 @dataclass
@@ -77,8 +80,26 @@ class ScaleConf:
 
 @dataclass
 class FidelityConf:
+    """The values that differ between the paper's text and the authors' code (§7)."""
+
     name: str = MISSING  # paper | authors_code
     target_policy_noise: float = 0.1
+    smooth_amplitude: str = "n"
+    wake_input: str = "zoh"
+    pressure_factor: str = "paper"
+    viscous_sensors: list[float] = field(default_factory=list)
+
+
+@dataclass
+class ForcingConf:
+    """The viscous env's pulse forcing (docs/model.md §3): centre, duration, range of the
+    horizontal amplitude and normalisation."""
+
+    name: str = MISSING  # authors_code | paper_text
+    x0: float = -1.0
+    sigma_t: float = 0.02
+    amp_x_max: float = 2.0
+    normalisation: str = "authors_code"
 
 
 @dataclass
@@ -93,12 +114,13 @@ class FinalEvalConf:
 @dataclass
 class SweepConfig:
     env: EnvConf = MISSING
-    disturbance: DisturbanceConf = MISSING
-    obs: ObsConf = MISSING
+    disturbance: Any = MISSING  # an Option after construction
+    obs: Any = MISSING
     memory: int = 1
-    agent: AgentConf = MISSING
+    agent: Any = MISSING
     scale: ScaleConf = MISSING
     fidelity: FidelityConf = MISSING
+    forcing: ForcingConf = MISSING
     seed: int = 0
     name: str = "default"
     runs_dir: str = "runs"
@@ -109,6 +131,29 @@ class SweepConfig:
     final_evals: list[FinalEvalConf] = field(default_factory=list)
     eval_seed_base: int = 1_000_000
     final_seed_base: int = 2_000_000
+    # every disturbance the run evaluates on, by name, resolved in this config's context
+    # (filled by the launcher; recorded in config.yaml so a run folder rebuilds its envs)
+    eval_disturbances: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for group in ("disturbance", "obs", "agent"):
+            value = getattr(self, group)
+            if isinstance(value, Mapping):
+                setattr(self, group, Option(group, value))
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data of the whole config (the option groups as their nodes)."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, Option):
+                value = value.node
+            elif hasattr(value, "__dataclass_fields__"):
+                value = asdict(value)
+            elif isinstance(value, list):
+                value = [asdict(v) if hasattr(v, "__dataclass_fields__") else v for v in value]
+            out[f.name] = value
+        return out
 
 
 def register() -> None:
@@ -119,35 +164,52 @@ PROGRESS = ("auto", "bar", "log", "off")
 
 
 def validate(cfg: SweepConfig) -> None:
-    """Cross-group checks Hydra cannot do: options that do not fit the chosen env."""
+    """Cross-group checks Hydra cannot do, before any compute: options that do not fit the
+    chosen env (naming the allowed ones), ranges, and every object built once."""
     env = cfg.env.name
-    if cfg.disturbance.env != env:
+    for group in ("disturbance", "obs", "agent"):
+        getattr(cfg, group).check_fits(env)
+    if cfg.agent.trained and cfg.total_steps < 1:
         raise ConfigError(
-            f"disturbance={cfg.disturbance.name} belongs to env={cfg.disturbance.env}, "
-            f"not env={env}"
+            f"total_steps must be ≥ 1 for agent={cfg.agent.name}, got {cfg.total_steps}"
         )
-    if cfg.env.obs_allowed and cfg.obs.name not in cfg.env.obs_allowed:
-        allowed = ", ".join(cfg.env.obs_allowed)
-        raise ConfigError(f"obs={cfg.obs.name} is not available for env={env}; allowed: {allowed}")
-    if cfg.agent.name in ("lqg", "lqg_designed") and env != "wagner":
-        raise ConfigError(f"agent={cfg.agent.name} is designed for env=wagner, not env={env}")
-    if cfg.agent.name == "td3" and cfg.agent.td3 is None:
-        raise ConfigError("agent=td3 needs its td3 settings")
-    if cfg.agent.name == "td3" and cfg.total_steps < 1:
-        raise ConfigError(f"total_steps must be ≥ 1 for agent=td3, got {cfg.total_steps}")
     if cfg.progress not in PROGRESS:
         raise ConfigError(f"unknown progress {cfg.progress!r}; allowed: {', '.join(PROGRESS)}")
     if cfg.memory < 1:
         raise ConfigError(f"memory must be ≥ 1, got {cfg.memory}")
+    from sweep.envs import build_parts  # noqa: PLC0415 (envs import this module's callers)
+
+    for name in {cfg.disturbance.name, *cfg.disturbance.eval}:
+        build_parts(env, disturbance_node(cfg, name), cfg.obs.node, **env_kwargs(cfg))
+    if not cfg.agent.trained:
+        from sweep.training.agents import baseline_controller  # noqa: PLC0415
+
+        baseline_controller(cfg)
+
+
+def disturbance_node(cfg: SweepConfig, name: str | None = None) -> dict[str, Any]:
+    """The config node of the training disturbance or of evaluation disturbance ``name``."""
+    if name is None or name == cfg.disturbance.name:
+        return cfg.disturbance.node
+    if name in cfg.eval_disturbances:
+        return dict(cfg.eval_disturbances[name])
+    from sweep.components import resolve_option  # noqa: PLC0415
+
+    return resolve_option(cfg.to_dict(), "disturbance", name)
+
+
+def env_kwargs(cfg: SweepConfig) -> dict[str, Any]:
+    """The env's constants plus the fidelity and forcing names (for options by name)."""
+    kw = dict(cfg.env.kwargs)
+    kw.setdefault("fidelity", cfg.fidelity.name)
+    return kw
 
 
 def env_spec(cfg: SweepConfig, disturbance: str | None = None, **extra: Any) -> dict[str, Any]:
-    """The plain env spec (see sweep.rollouts) of a cell, optionally on another disturbance."""
-    spec = {"env": cfg.env.name, "memory": cfg.memory, **cfg.env.kwargs}
-    spec.update(obs=cfg.obs.name, **cfg.obs.kwargs)
-    spec.update(disturbance=disturbance or cfg.disturbance.name, fidelity=cfg.fidelity.name)
-    if disturbance is None or disturbance == cfg.disturbance.name:
-        spec.update(cfg.disturbance.kwargs)
+    """The plain env spec (see sweep.rollouts) of a cell, optionally on another disturbance:
+    ``{env, memory, disturbance: node, obs: node, **env constants}``."""
+    spec = {"env": cfg.env.name, "memory": cfg.memory, **env_kwargs(cfg)}
+    spec.update(disturbance=disturbance_node(cfg, disturbance), obs=cfg.obs.node)
     spec.update(extra)
     return spec
 
@@ -161,11 +223,11 @@ def cell(cfg: SweepConfig) -> dict[str, Any]:
         "obs": cfg.obs.name,
         "memory": cfg.memory,
         "agent": cfg.agent.label,
-        "gain": cfg.agent.gain,
+        "gain": cfg.agent.get("gain"),
         "fidelity": cfg.fidelity.name,
         "scale": cfg.scale.name,
         "seed": cfg.seed,
-        "total_steps": cfg.total_steps if cfg.agent.name == "td3" else 0,
+        "total_steps": cfg.total_steps if cfg.agent.trained else 0,
         "eval_disturbances": list(cfg.disturbance.eval),
     }
 

@@ -18,7 +18,7 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from sweep.config import register
+from sweep.config import SweepConfig, register
 from sweep.config_errors import ConfigError
 
 CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
@@ -67,14 +67,27 @@ register()
 
 @hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
 def main(cfg: DictConfig) -> float | None:
-    from sweep.config import SweepConfig
     from sweep.training.run import run_cell
 
-    obj: SweepConfig = OmegaConf.to_object(cfg)
+    obj = resolve_config(cfg)
     out = HydraConfig.get().runtime.output_dir
     command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     status = run_cell(obj, out, command)
     return status.get("steps")
+
+
+def resolve_config(cfg: DictConfig) -> SweepConfig:
+    """The typed config of a composed one, with every evaluation disturbance it names
+    (checkpoint and final evaluations) resolved in its context (its fidelity, forcing…)."""
+    from sweep.components import resolve_option
+
+    obj = OmegaConf.to_object(cfg)
+    assert isinstance(obj, SweepConfig)
+    names = set(obj.disturbance.eval) | {fe.disturbance for fe in obj.final_evals}
+    obj.eval_disturbances = {
+        n: resolve_option(cfg, "disturbance", n) for n in sorted(names - {obj.disturbance.name})
+    }
+    return obj
 
 
 def hoist_multirun(argv: list[str]) -> list[str]:

@@ -1,11 +1,12 @@
 """Run N episodes of any controller on any env spec at fixed episode seeds.
 
-An *env spec* is a plain dict: ``env`` ("wagner" | "viscous"), ``memory`` and the env's
-own keyword arguments (for Wagner, those of :class:`~sweep.envs.wagner.WagnerEnvParams`).
+An *env spec* is a plain dict: ``env`` ("wagner" | "viscous"), ``memory``, ``disturbance``
+and ``obs`` (option names or config nodes, see :func:`sweep.envs.make_env`) and the env's
+constants (for Wagner, those of :class:`~sweep.envs.wagner.WagnerEnvParams`).
 Episode ``seed`` means ``env.reset(seed=seed)``: the disturbance is drawn from the env's
 generator seeded with it, so batched and sequential evaluation see the same episodes.
 
-Per-episode record (SPEC §5): seed, return, length, cl_l1 = τΣ|c_L,k|,
+Per-episode record (docs/model.md §5): seed, return, length, cl_l1 = τΣ|c_L,k|,
 alpha_ddot_l1 = τΣ|α̈_k|, mean_abs_cl, terminated (and for the viscous env power_mean,
 the mean power coefficient C̄_P). Time series (on request): t, h_ddot, alpha_ddot, alpha,
 alpha_dot, c_L per step (the viscous env adds its own keys, and with ``record_vorticity``
@@ -22,7 +23,7 @@ import numpy as np
 from gymnasium.utils import seeding
 
 from sweep.controllers.base import Controller, lift_index
-from sweep.envs import make_env
+from sweep.envs import build_parts, make_env
 from sweep.envs.memory import push
 from sweep.envs.pomdp import check_action
 from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP
@@ -38,9 +39,9 @@ def split_spec(spec: dict[str, Any]) -> tuple[str, int, dict[str, Any]]:
 
 def spec_lift_index(spec: dict[str, Any]) -> int:
     """Where the newest lift observation sits in this spec's (stacked) observation."""
-    env = make_env(**spec)
-    frame = env.unwrapped.observation_space.shape[0]
-    return lift_index(frame, split_spec(spec)[1])
+    name, memory, kw = split_spec(spec)
+    _, obs_set = build_parts(name, kw.pop("disturbance", None), kw.pop("obs", None), **kw)
+    return lift_index(obs_set.size, memory)
 
 
 def evaluate(
@@ -115,8 +116,9 @@ def evaluate_batched(controller, spec, seeds, terminate_on_lift=False, series=0)
     if name != "wagner":
         raise ValueError(f"batched evaluation exists for env='wagner' only, not {name!r}")
     seeds = [int(s) for s in seeds]
+    dist, obs_set = build_parts(name, kw.pop("disturbance", None), kw.pop("obs", None), **kw)
     params = WagnerEnvParams(**{**kw, "terminate_on_lift": terminate_on_lift})
-    core = WagnerPOMDP(params)
+    core = WagnerPOMDP(params, dist, obs_set)
     n, b = params.n_steps, len(seeds)
     h = np.stack([core.disturbance.sample(seeding.np_random(s)[0]) for s in seeds])
     frame = core.obs_size

@@ -82,5 +82,5 @@ def test_actions_are_clipped_and_batched_shapes_match_sb3():
 
 
 def test_unknown_baseline_names_allowed_ones():
-    with pytest.raises(ValueError, match=r"unknown baseline controller 'pid'.*'lqg'"):
+    with pytest.raises(ValueError, match=r"unknown agent 'pid'; allowed: lqg, lqg_designed, none"):
         make_controller("pid")

@@ -8,9 +8,10 @@ from scipy.integrate import quad_vec
 from scipy.linalg import expm
 
 from sweep.aero.wagner import JONES_A, JONES_B, JONES_C
-from sweep.envs import make_env
-from sweep.envs.disturbances import make_disturbance
-from sweep.envs.wagner import WagnerEnv
+from sweep.components import raw_option
+from sweep.envs import make_disturbance, make_env
+
+PRESSURE = {**raw_option("obs", "pressure"), "scale": 0.01}
 
 
 @pytest.mark.filterwarnings("ignore::UserWarning")
@@ -148,7 +149,7 @@ def test_mixed_draws_both_kinds():
 
 @pytest.mark.parametrize("name", ["smooth", "impulsive", "mixed"])
 def test_same_seed_same_sequence_different_seed_different(name):
-    env = WagnerEnv(disturbance=name)
+    env = make_env("wagner", disturbance=name)
     seqs = {}
     for s in SEEDS:
         env.reset(seed=s)
@@ -160,19 +161,22 @@ def test_same_seed_same_sequence_different_seed_different(name):
 
 
 def test_authors_code_smooth_amplitudes_differ():
-    a = make_disturbance("smooth", smooth_amplitude="n").sample(np.random.default_rng(0))
-    b = make_disturbance("smooth", smooth_amplitude="n+1").sample(np.random.default_rng(0))
+    a = make_disturbance("smooth", amplitude="n").sample(np.random.default_rng(0))
+    b = make_disturbance("smooth", amplitude="n+1").sample(np.random.default_rng(0))
+    c = make_disturbance("smooth", fidelity="authors_code").sample(np.random.default_rng(0))
+    np.testing.assert_array_equal(b, c)
     assert np.max(np.abs(a - b)) > 1e-4
 
 
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        (dict(disturbance="smoth"), r"unknown disturbance for env=wagner 'smoth'.*'smooth'"),
-        (dict(obs="presure"), r"unknown observation set for env=wagner 'presure'.*'pressure'"),
+        (dict(disturbance="smoth"), r"unknown disturbance 'smoth' for env=wagner.*smooth"),
+        (dict(disturbance="two_pulses"), r"disturbance=two_pulses is not available for env=wag"),
+        (dict(obs="presure"), r"unknown obs 'presure' for env=wagner.*full_wake, no_wake, press"),
         (dict(memory=0), r"memory must be ≥ 1, got 0"),
         (dict(memory=1.5), r"memory must be an integer"),
-        (dict(obs="pressure", sensors=(0.0, 0.6)), r"inside the plate"),
+        (dict(obs={**PRESSURE, "sensors": [0.0, 0.6]}), r"inside the plate"),
         (dict(fidelity="exact"), r"unknown fidelity 'exact'.*'paper', 'authors_code'"),
     ],
 )

@@ -1,8 +1,13 @@
-"""Baseline controllers and the SB3-policy adapter, all with SB3's ``predict`` interface."""
+"""Baseline controllers and the SB3-policy adapter, all with SB3's ``predict`` interface.
+
+Each baseline is one class (or factory) plus one file in ``conf/agent/`` that names it in
+``_target_``; :func:`make_controller` builds one by its option name.
+"""
 
 from __future__ import annotations
 
-from sweep.config_errors import check_choice
+from typing import Any
+
 from sweep.controllers.base import (
     Controller,
     NoControl,
@@ -10,31 +15,30 @@ from sweep.controllers.base import (
     Proportional,
     lift_index,
 )
-from sweep.controllers.lqg import LQGWeights, designed_lqg, paper_lqg
-
-BASELINES = ("none", "lqg", "lqg_designed", "proportional")
+from sweep.controllers.lqg import LQGWeights, designed_lqg, lqg_designed, paper_lqg
 
 
-def make_controller(name: str, lift_index: int = 2, gain: float = 0.5, **kwargs) -> Controller:
-    """A baseline by name: none, lqg (the paper's K(z)), lqg_designed, proportional."""
-    check_choice("baseline controller", name, BASELINES)
-    if name == "none":
-        return NoControl(lift_index)
-    if name == "proportional":
-        return Proportional(gain, lift_index)
-    if name == "lqg":
-        return paper_lqg(lift_index)
-    return designed_lqg(LQGWeights(**kwargs), lift_index)
+def make_controller(name: str, lift_index: int = 2, **params: Any) -> Controller:
+    """The baseline of ``conf/agent/<name>.yaml`` (none, lqg, lqg_designed, proportional,
+    p025 …), its YAML parameters updated with ``params`` (e.g. ``gain=0.75``)."""
+    from sweep.components import build, raw_option  # noqa: PLC0415
+
+    node = {**raw_option("agent", name), **params}
+    if node.get("trained"):
+        raise ValueError(f"agent {name!r} is a learning agent, not a baseline controller")
+    node.pop("label", None)  # may interpolate; not a parameter
+    return build(node, lift_index=lift_index)
 
 
 __all__ = [
-    "BASELINES",
     "Controller",
+    "LQGWeights",
     "NoControl",
     "PolicyController",
     "Proportional",
     "designed_lqg",
     "lift_index",
+    "lqg_designed",
     "make_controller",
     "paper_lqg",
 ]

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import linalg, signal
 
-from sweep.aero.wagner import I_ADOT, I_AEFF, I_W1, I_W2, WagnerModel
+from sweep.aero.wagner import I_ADOT, I_AEFF, I_W1, I_W2, WagnerModel, WagnerParams
 from sweep.batch import rows_times
 from sweep.controllers.base import LiftFeedback
 
@@ -45,10 +45,6 @@ class StateSpace:
     def from_tf(cls, num: np.ndarray, den: np.ndarray) -> StateSpace:
         a, b, c, d = signal.tf2ss(num, den)
         return cls(a, b[:, 0], c[0], float(d[0, 0]))
-
-    def transfer_function(self) -> tuple[np.ndarray, np.ndarray]:
-        num, den = signal.ss2tf(self.a, self.b[:, None], self.c[None, :], [[self.d]])
-        return num[0], den
 
 
 class LinearController(LiftFeedback):
@@ -184,3 +180,21 @@ def designed_lqg(
     abk = a - np.outer(b, k)
     sys = StateSpace(abk @ imc, abk @ mgain, k @ imc, float(k @ mgain))
     return LinearController(sys, lift_index)
+
+
+def lqg_designed(
+    lift_index: int = 2,
+    tau: float = 0.1,
+    alpha_ddot_max: float = 0.1,
+    lift_scale: float = 0.02,
+    r: float = 1e-3,
+    disturbance_pole: float = 0.95,
+    hddot_std: float = 0.01,
+    meas_std: float = 1e-3,
+) -> LinearController:
+    """:func:`designed_lqg` for an env with step ``tau``, ``alpha_ddot_max`` and
+    ``lift_scale``, with the weights of :class:`LQGWeights` as keyword arguments (the
+    constructor of ``conf/agent/lqg_designed.yaml``)."""
+    model = WagnerModel(WagnerParams(tau=tau))
+    weights = LQGWeights(r, disturbance_pole, hddot_std, meas_std)
+    return designed_lqg(weights, lift_index, model, alpha_ddot_max, lift_scale)

@@ -1,4 +1,4 @@
-"""Vertical-acceleration disturbances ḧ_k of the classical environment (SPEC §2).
+"""Vertical-acceleration disturbances ḧ_k of the classical environment (docs/model.md §2).
 
 Each disturbance draws a whole episode's piecewise-constant sequence ḧ_0 … ḧ_{n−1} from
 a ``numpy.random.Generator`` (the env's seeded ``np_random``), so one seed fixes one
@@ -7,7 +7,9 @@ sequence. Units: ḧ in U²/c; scale s_ḧ = 0.01.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -15,6 +17,12 @@ from sweep.config_errors import check_choice
 
 HDDOT_SCALE = 0.01  # the paper's s_ḧ
 SMOOTH_AMPLITUDES = ("n", "n+1")  # paper text: D_n/n; authors' code: D_n/(n+1)
+
+
+class Disturbance(Protocol):
+    """Draws one episode's ḧ_0 … ḧ_{n−1} from the env's generator."""
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)
@@ -59,6 +67,7 @@ class SmoothDisturbance:
 
     def __post_init__(self) -> None:
         check_choice("smooth amplitude", self.amplitude, SMOOTH_AMPLITUDES)
+        object.__setattr__(self, "modes", tuple(int(m) for m in self.modes))
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
         n = np.arange(self.modes[0], self.modes[1] + 1)
@@ -112,31 +121,26 @@ class ImpulsiveDisturbance:
 
 @dataclass(frozen=True)
 class MixedDisturbance:
-    """Per episode, smooth or impulsive with probability ½ each."""
+    """Per episode, smooth or impulsive with probability ½ each; ``smooth`` and
+    ``impulsive`` are the parameters of the two (as their own option files)."""
 
-    smooth: SmoothDisturbance
-    impulsive: ImpulsiveDisturbance
+    n_steps: int = 200
+    tau: float = 0.1
+    smooth: Mapping[str, Any] = field(default_factory=dict)
+    impulsive: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        sm = SmoothDisturbance(self.n_steps, self.tau, **_kwargs(self.smooth, "smooth"))
+        im = ImpulsiveDisturbance(self.n_steps, self.tau, **_kwargs(self.impulsive, "impulsive"))
+        object.__setattr__(self, "parts", (sm, im))
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
-        return (self.smooth if rng.random() < 0.5 else self.impulsive).sample(rng)
+        smooth, impulsive = self.parts  # type: ignore[attr-defined]
+        return (smooth if rng.random() < 0.5 else impulsive).sample(rng)
 
 
-WAGNER_DISTURBANCES = ("smooth", "impulsive", "mixed", "none", "impulse")
-
-
-def make_disturbance(
-    name: str, n_steps: int = 200, tau: float = 0.1, smooth_amplitude: str = "n"
-) -> (
-    NoDisturbance | ImpulseDisturbance | SmoothDisturbance | ImpulsiveDisturbance | MixedDisturbance
-):
-    """Build a classical-env disturbance by name (one of ``WAGNER_DISTURBANCES``)."""
-    check_choice("disturbance for env=wagner", name, WAGNER_DISTURBANCES)
-    smooth = SmoothDisturbance(n_steps, tau, amplitude=smooth_amplitude)
-    impulsive = ImpulsiveDisturbance(n_steps, tau)
-    return {
-        "none": NoDisturbance(n_steps, tau),
-        "impulse": ImpulseDisturbance(n_steps, tau),
-        "smooth": smooth,
-        "impulsive": impulsive,
-        "mixed": MixedDisturbance(smooth, impulsive),
-    }[name]
+def _kwargs(params: Mapping[str, Any], what: str) -> dict[str, Any]:
+    out = {k: v for k, v in dict(params).items() if k not in ("n_steps", "tau")}
+    if "modes" in out:
+        out["modes"] = tuple(out["modes"])
+    return out

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -31,3 +32,14 @@ def check_action(action, n: int) -> np.ndarray:
         bad = np.flatnonzero(~np.isfinite(a))
         raise ValueError(f"actions must be finite; non-finite at episodes {bad[:10].tolist()}")
     return np.clip(a, -1.0, 1.0)
+
+
+def no_disturbance(env: str = "wagner", n_steps: int = 200, tau: float = 0.1) -> Any:
+    """No disturbance for either env: ḧ ≡ 0 (Wagner) or no force pulse (viscous)."""
+    if env == "viscous":
+        from sweep.envs.pulses import NoPulses  # noqa: PLC0415
+
+        return NoPulses()
+    from sweep.envs.disturbances import NoDisturbance  # noqa: PLC0415
+
+    return NoDisturbance(n_steps, tau)

@@ -1,4 +1,4 @@
-"""Pulsed point-force disturbances of the viscous environment (SPEC §3 "Disturbance").
+"""Pulsed point-force disturbances of the viscous environment (docs/model.md §3).
 
 A disturbance draws one episode's force pulses (:class:`sweep.flow.PulseParams`, wind-tunnel
 coordinates with the origin at the pivot) from the env's seeded ``np_random``, so one seed
@@ -28,30 +28,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 import numpy as np
 
-from sweep.config_errors import ConfigError, check_choice
+from sweep.config_errors import ConfigError, check_choice, check_positive_int
 from sweep.flow import PulseParams
 
 FORCINGS = ("authors_code", "paper_text")
-VISCOUS_DISTURBANCES = (
-    "one_pulse",
-    "two_pulses",
-    "three_pulses",
-    "representative",
-    "extreme",
-    "none",
-    "custom",
-)
-RANDOM_PULSES = {"one_pulse": 1, "two_pulses": 2, "three_pulses": 3}
 
 
 @dataclass(frozen=True)
 class Forcing:
-    """What differs between the code's and the text's pulse (SPEC §7): the centre x₀, the
+    """What differs between the code's and the text's pulse (docs/model.md §7): the centre x₀, the
     duration σ_t, the upper bound of the horizontal amplitude and the normalisation."""
 
     name: str
@@ -77,8 +67,8 @@ FORCING = {
 
 @dataclass(frozen=True)
 class PulseRanges:
-    """The distributions of SPEC §3: σ_x, σ_y ~ U[sigma]; y₀ ~ U[y0]; the vertical amplitude
-    ~ U between −amp_y_max (y₀ ∓ y_cutoff)/(max y₀ + y_cutoff); t₀ of the first pulse
+    """The distributions of docs/model.md §3: σ_x, σ_y ~ U[sigma]; y₀ ~ U[y0]; the vertical
+    amplitude ~ U between −amp_y_max (y₀ ∓ y_cutoff)/(max y₀ + y_cutoff); t₀ of the first pulse
     ``first_t0``, each next one delayed by U[0, max_delay]."""
 
     sigma: tuple[float, float] = (0.04, 0.1)
@@ -138,6 +128,38 @@ def check_pulse(
     return p
 
 
+Box = tuple[float, float]
+DEFAULT_XLIM: Box = (-1.25, 1.5)
+DEFAULT_YLIM: Box = (-0.5, 0.5)
+
+
+def as_forcing(forcing: Forcing | Mapping[str, Any] | str) -> Forcing:
+    """A :class:`Forcing` from itself, its name or its config node (x0, sigma_t, …)."""
+    if isinstance(forcing, Forcing):
+        return forcing
+    if isinstance(forcing, str):
+        check_choice("forcing", forcing, FORCINGS)
+        return FORCING[forcing]
+    allowed = [f.name for f in fields(Forcing)]
+    unknown = sorted(set(forcing) - set(allowed))
+    if unknown:
+        raise ConfigError(f"unknown forcing key(s) {unknown}; allowed: {allowed}")
+    return Forcing(**dict(forcing))
+
+
+def as_ranges(ranges: PulseRanges | Mapping[str, Any] | None) -> PulseRanges:
+    """:class:`PulseRanges` from itself or its config node."""
+    if ranges is None:
+        return PulseRanges()
+    if isinstance(ranges, PulseRanges):
+        return ranges
+    allowed = [x.name for x in fields(PulseRanges)]
+    unknown = sorted(set(ranges) - set(allowed))
+    if unknown:
+        raise ConfigError(f"unknown pulse_ranges key(s) {unknown}; allowed: {allowed}")
+    return replace(PulseRanges(), **dict(ranges))
+
+
 @dataclass(frozen=True)
 class NoPulses:
     """No disturbance (tests, step responses)."""
@@ -155,18 +177,39 @@ class FixedPulses:
     def sample(self, rng: np.random.Generator) -> tuple[PulseParams, ...]:
         return self.pulses
 
+    def checked(self, xlim: Box, ylim: Box, what: str) -> FixedPulses:
+        for i, p in enumerate(self.pulses):
+            check_pulse(p, xlim, ylim, f"disturbance {what!r}, pulse {i}")
+        return self
+
 
 @dataclass(frozen=True)
 class RandomPulses:
     """``n_pulses`` independent pulses drawn from ``ranges`` with ``forcing``'s x₀, σ_t and
-    horizontal-amplitude range U[0, amp_x_max] (module docstring: the order of the draws)."""
+    horizontal-amplitude range U[0, amp_x_max] (module docstring: the order of the draws).
+    The extremes of the ranges must lie in the solver's box (``xlim``, ``ylim``)."""
 
     n_pulses: int
-    forcing: Forcing = field(default_factory=lambda: FORCING["authors_code"])
-    ranges: PulseRanges = field(default_factory=PulseRanges)
+    forcing: Forcing | Mapping[str, Any] | str = "authors_code"
+    ranges: PulseRanges | Mapping[str, Any] | None = None
+    xlim: Box = DEFAULT_XLIM
+    ylim: Box = DEFAULT_YLIM
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "forcing", as_forcing(self.forcing))
+        object.__setattr__(self, "ranges", as_ranges(self.ranges))
+        f, r = self.forcing, self.ranges
+        assert isinstance(f, Forcing) and isinstance(r, PulseRanges)
+        check_positive_int("disturbance.n_pulses", self.n_pulses, 1)
+        for y0 in r.y0:
+            corner = f.pulse(y0, r.sigma[0], r.sigma[0], 0.0, 0.0, 0.0)
+            check_pulse(
+                corner, self.xlim, self.ylim, f"{self.n_pulses} random pulses (y0 = {r.y0})"
+            )
 
     def sample(self, rng: np.random.Generator) -> tuple[PulseParams, ...]:
         f, r = self.forcing, self.ranges
+        assert isinstance(f, Forcing) and isinstance(r, PulseRanges)
         pulses, t0 = [], r.first_t0
         for j in range(self.n_pulses):
             sx, sy = rng.uniform(*r.sigma), rng.uniform(*r.sigma)
@@ -180,41 +223,52 @@ class RandomPulses:
 
 
 def representative(
-    forcing: Forcing = FORCING["authors_code"], ranges: PulseRanges = PulseRanges()
+    forcing: Forcing | Mapping[str, Any] | str = "authors_code",
+    ranges: PulseRanges | Mapping[str, Any] | None = None,
+    xlim: Box = DEFAULT_XLIM,
+    ylim: Box = DEFAULT_YLIM,
 ) -> FixedPulses:
     """Two pulses at y₀ = −0.125, every other parameter at the mean of its distribution:
     σ = 0.07, A_x = amp_x_max/2, A_y = 3·0.125/0.35, t₀ = 0.5 and 0.5 + 0.75."""
-    sigma = 0.5 * sum(ranges.sigma)
+    f, r = as_forcing(forcing), as_ranges(ranges)
+    sigma = 0.5 * sum(r.sigma)
     y0 = -0.125
-    ay = 0.5 * sum(ranges.amp_y_bounds(y0))
-    t0s = (ranges.first_t0, ranges.first_t0 + 0.5 * ranges.max_delay)
-    return FixedPulses(
-        tuple(forcing.pulse(y0, sigma, sigma, t0, 0.5 * forcing.amp_x_max, ay) for t0 in t0s)
-    )
+    ay = 0.5 * sum(r.amp_y_bounds(y0))
+    t0s = (r.first_t0, r.first_t0 + 0.5 * r.max_delay)
+    pulses = tuple(f.pulse(y0, sigma, sigma, t0, 0.5 * f.amp_x_max, ay) for t0 in t0s)
+    return FixedPulses(pulses).checked(xlim, ylim, "representative")
 
 
 def extreme(
-    forcing: Forcing = FORCING["authors_code"], ranges: PulseRanges = PulseRanges()
+    forcing: Forcing | Mapping[str, Any] | str = "authors_code",
+    ranges: PulseRanges | Mapping[str, Any] | None = None,
+    xlim: Box = DEFAULT_XLIM,
+    ylim: Box = DEFAULT_YLIM,
 ) -> FixedPulses:
     """Three pulses at t₀ = 0.5, 0.8, 1.1 and y₀ = −0.25, 0.25, −0.25, amplitudes at the
     strongest values of their ranges (A_x = amp_x_max, A_y = +3, −3, +3), σ_x = σ_y = 0.04."""
-    sigma = ranges.sigma[0]
+    f, r = as_forcing(forcing), as_ranges(ranges)
+    sigma = r.sigma[0]
     out = []
-    for t0, y0 in ((0.5, ranges.y0[0]), (0.8, ranges.y0[1]), (1.1, ranges.y0[0])):
-        lo, hi = ranges.amp_y_bounds(y0)
+    for t0, y0 in ((0.5, r.y0[0]), (0.8, r.y0[1]), (1.1, r.y0[0])):
+        lo, hi = r.amp_y_bounds(y0)
         ay = hi if abs(hi) >= abs(lo) else lo
-        out.append(forcing.pulse(y0, sigma, sigma, t0, forcing.amp_x_max, ay))
-    return FixedPulses(tuple(out))
+        out.append(f.pulse(y0, sigma, sigma, t0, f.amp_x_max, ay))
+    return FixedPulses(tuple(out)).checked(xlim, ylim, "extreme")
 
 
 PULSE_KEYS = tuple(f.name for f in fields(PulseParams) if f.name != "normalisation")
 
 
 def custom_pulses(
-    pulses: Sequence[Mapping[str, Any]], forcing: Forcing = FORCING["authors_code"]
+    pulses: Sequence[Mapping[str, Any]],
+    forcing: Forcing | Mapping[str, Any] | str = "authors_code",
+    xlim: Box = DEFAULT_XLIM,
+    ylim: Box = DEFAULT_YLIM,
 ) -> FixedPulses:
     """Explicit pulses: each a mapping with keys y0, sigma_x, sigma_y, t0, amp_x, amp_y
     (required) and x0, sigma_t (default: ``forcing``'s)."""
+    forcing = as_forcing(forcing)
     out = []
     for i, spec in enumerate(pulses):
         spec = dict(spec)
@@ -236,50 +290,4 @@ def custom_pulses(
                 **{k: float(v) for k, v in spec.items()}, normalisation=forcing.normalisation
             )
         )
-    return FixedPulses(tuple(out))
-
-
-def make_pulse_disturbance(
-    name: str,
-    forcing: str = "authors_code",
-    ranges: PulseRanges | Mapping[str, Any] | None = None,
-    pulses: Sequence[Mapping[str, Any]] | None = None,
-    xlim: tuple[float, float] = (-1.25, 1.5),
-    ylim: tuple[float, float] = (-0.5, 0.5),
-) -> NoPulses | FixedPulses | RandomPulses:
-    """A viscous-env disturbance by name (one of ``VISCOUS_DISTURBANCES``), checked against
-    the solver's box (xlim, ylim): widths must be positive and centres inside the box."""
-    check_choice("disturbance for env=viscous", name, VISCOUS_DISTURBANCES)
-    check_choice("forcing", forcing, FORCINGS)
-    f = FORCING[forcing]
-    if ranges is None:
-        ranges = PulseRanges()
-    elif not isinstance(ranges, PulseRanges):
-        allowed = [x.name for x in fields(PulseRanges)]
-        unknown = sorted(set(ranges) - set(allowed))
-        if unknown:
-            raise ConfigError(f"unknown pulse_ranges key(s) {unknown}; allowed: {allowed}")
-        ranges = replace(PulseRanges(), **dict(ranges))
-    if (pulses is not None) != (name == "custom"):
-        raise ConfigError(
-            "disturbance='custom' needs a list of pulses (and only it takes one); "
-            f"got disturbance={name!r} with pulses={pulses!r}"
-        )
-    if name == "none":
-        return NoPulses()
-    if name == "custom":
-        dist: FixedPulses | RandomPulses = custom_pulses(pulses or (), f)
-    elif name == "representative":
-        dist = representative(f, ranges)
-    elif name == "extreme":
-        dist = extreme(f, ranges)
-    else:
-        dist = RandomPulses(RANDOM_PULSES[name], f, ranges)
-        # the extremes of the ranges must fit in the box too
-        corners = [f.pulse(y0, ranges.sigma[0], ranges.sigma[0], 0.0, 0.0, 0.0) for y0 in ranges.y0]
-        for p in corners:
-            check_pulse(p, xlim, ylim, f"disturbance {name!r} (pulse_ranges.y0 = {ranges.y0})")
-        return dist
-    for i, p in enumerate(dist.pulses):
-        check_pulse(p, xlim, ylim, f"disturbance {name!r}, pulse {i}")
-    return dist
+    return FixedPulses(tuple(out)).checked(xlim, ylim, "custom")

@@ -1,4 +1,4 @@
-"""The viscous POMDP of SPEC §3: a flat plate pitching about its midchord at Re = 200.
+"""The viscous POMDP of docs/model.md §3: a flat plate pitching about its midchord at Re = 200.
 
 Model: :class:`sweep.flow.PlateSolver` (one solver per process and per
 :class:`~sweep.flow.SolverParams`, shared by every env instance). One agent step k, from
@@ -21,7 +21,7 @@ t_k = kτ (τ = 0.03 = 5 solver steps of Δt_s = 0.006), action a_k ∈ [−1, 1
    limit (only with ``terminate_on_lift``, i.e. in training); a solver blow-up also
    counts as a violation. Truncation after 100 steps (t = 3).
 
-Lift scale and limit (SPEC §3): s_L = 0.2 and 1.6 on c_L — the paper's 0.1 and 0.8 applied,
+Lift scale and limit (docs/model.md §3): s_L = 0.2 and 1.6 on c_L — the paper's 0.1 and 0.8 applied,
 as in the authors' code, to f_y = c_L/2; the Table needs them. Reset: the cached α = 0
 steady state at t = 0, whose lift and pressure jump vanish by symmetry, so O_0 = 0.
 
@@ -49,36 +49,27 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from sweep.config_errors import ConfigError, check_choice, check_positive_int
-from sweep.envs.observations import VISCOUS_SENSORS, viscous_observation_set
-from sweep.envs.pomdp import FIDELITIES, check_action
-from sweep.envs.pulses import (
-    FORCINGS,
-    VISCOUS_DISTURBANCES,
-    make_pulse_disturbance,
-)
+from sweep.config_errors import ConfigError, check_positive_int
+from sweep.envs.observations import ObservationSet
+from sweep.envs.pomdp import check_action
+from sweep.envs.pulses import FixedPulses, NoPulses, RandomPulses
 from sweep.flow import FlowState, PlateSolver, SolverDiverged, SolverParams, StepOutput
 
 log = logging.getLogger(__name__)
 
 DEFAULT_VORTICITY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
+PulseDisturbance = NoPulses | FixedPulses | RandomPulses
 
 
 @dataclass(frozen=True)
 class ViscousEnvParams:
-    """Everything that defines the viscous POMDP (defaults: the paper's, SPEC §3).
+    """Every constant of the viscous POMDP but the disturbance and the observation set,
+    which are objects of their own (defaults: the paper's, docs/model.md §3).
 
     ``solver``: overrides of :class:`SolverParams` (e.g. ``{"dx": 0.0075, "dt": 0.003}``
-    for Δx/2; τ must stay a whole number of solver steps). ``sensors``: pressure abscissae
-    x̂ (None: 30–70 % chord for ``fidelity="paper"``, 20–80 % for ``"authors_code"``).
-    ``forcing``: ``"authors_code"`` (default in both fidelities: it reproduces the Table)
-    or ``"paper_text"``. ``pulse_ranges``: overrides of :class:`PulseRanges`; ``pulses``:
-    the explicit pulses of ``disturbance="custom"``.
+    for Δx/2; τ must stay a whole number of solver steps).
     """
 
-    disturbance: str = "two_pulses"
-    obs: str = "no_wake"
-    fidelity: str = "paper"
     terminate_on_lift: bool = True
     n_steps: int = 100
     tau: float = 0.03
@@ -89,32 +80,17 @@ class ViscousEnvParams:
     alpha_dot_limit: float = 1.8
     action_variation_weight: float = 2.0
     violation_penalty: float = 100.0
-    sensors: tuple[float, ...] | None = None
-    forcing: str = "authors_code"
-    pulse_ranges: dict[str, Any] | None = None
-    pulses: tuple[dict[str, Any], ...] | None = None
     solver: dict[str, Any] = field(default_factory=dict)
     record_history: bool = False
     record_vorticity: bool = False
     vorticity_times: tuple[float, ...] = DEFAULT_VORTICITY_TIMES
 
     def __post_init__(self) -> None:
-        check_choice("fidelity", self.fidelity, FIDELITIES)
-        check_choice("forcing", self.forcing, FORCINGS)
-        check_choice("disturbance for env=viscous", self.disturbance, VISCOUS_DISTURBANCES)
         check_positive_int("n_steps", self.n_steps, 1)
         for name in ("tau", "alpha_ddot_max", "lift_scale", "lift_limit", "alpha_limit"):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and v > 0):
-                raise ConfigError(f"{name} must be a positive number, got {v!r}")
-        if self.sensors is None:
-            object.__setattr__(self, "sensors", VISCOUS_SENSORS[self.fidelity])
-        object.__setattr__(self, "sensors", tuple(float(s) for s in self.sensors))
-        bad = [s for s in self.sensors if not -0.5 <= s <= 0.5]
-        if bad:
-            raise ConfigError(f"pressure sensors must lie on the plate, x̂ ∈ [-0.5, 0.5]: {bad}")
-        if self.pulses is not None:
-            object.__setattr__(self, "pulses", tuple(dict(p) for p in self.pulses))
+                raise ConfigError(f"env.kwargs.{name} must be a positive number, got {v!r}")
         object.__setattr__(self, "solver", dict(self.solver))
         object.__setattr__(self, "vorticity_times", tuple(float(t) for t in self.vorticity_times))
         self.substeps  # noqa: B018 (validates τ / Δt_s)
@@ -135,11 +111,6 @@ class ViscousEnvParams:
                 f"the agent step tau = {self.tau} must be a whole number of solver steps dt = {dt}"
             )
         return n
-
-    @property
-    def pressure_scale(self) -> float:
-        """Scale of the raw Δp (force per length): s_L/2, the lift's scale on F_y = c_L/2."""
-        return 0.5 * self.lift_scale
 
 
 _SOLVERS: dict[SolverParams, PlateSolver] = {}
@@ -239,21 +210,23 @@ class ViscousEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        disturbance: PulseDisturbance | None = None,
+        obs: ObservationSet | None = None,
+        **kwargs: Any,
+    ) -> None:
         super().__init__()
         self.params = p = ViscousEnvParams(**kwargs)
         sp = p.solver_params()
-        self.disturbance = make_pulse_disturbance(
-            p.disturbance, p.forcing, p.pulse_ranges, p.pulses, sp.xlim, sp.ylim
-        )
-        self.obs_set = viscous_observation_set(p.obs, p.sensors)
+        self.disturbance = disturbance or RandomPulses(2, xlim=sp.xlim, ylim=sp.ylim)
+        self.obs_set = obs or ObservationSet()
         self.obs_names = self.obs_set.names
         self.solver, self._steady = shared_solver(sp)
         self.substeps = p.substeps
         n = self.obs_set.size
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
-        self._sensors = np.array(p.sensors)
         self._recorder = (
             VorticityRecorder(self.solver, p.vorticity_times, p.tau, p.n_steps)
             if p.record_vorticity
@@ -342,7 +315,7 @@ class ViscousEnv(gym.Env):
         if out is not None:
             obs[2] = out.c_L / self.params.lift_scale
             if self.obs_set.extras:
-                obs[3:] = out.pressure_at(self._sensors) / self.params.pressure_scale
+                obs[3:] = self.obs_set.viscous_values(out)
         return obs
 
     def vorticity(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

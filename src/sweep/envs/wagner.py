@@ -15,64 +15,77 @@ from one product [x_k, u_k] @ M — one code path for B = 1 and B = 1000.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from sweep.aero.wagner import I_ADOT, I_AEFF, I_ALPHA, I_W1, I_W2, WagnerModel, WagnerParams
+from sweep.aero.wagner import I_ADOT, I_ALPHA, WagnerModel, WagnerParams
 from sweep.batch import rows_times
-from sweep.config_errors import check_choice
-from sweep.envs.disturbances import make_disturbance
-from sweep.envs.observations import (
-    WAGNER_PRESSURE_SCALE,
-    WAGNER_SENSORS,
-    wagner_observation_set,
-)
+from sweep.config_errors import ConfigError, check_choice, check_positive_int
+from sweep.envs.disturbances import Disturbance, NoDisturbance
+from sweep.envs.observations import ObservationSet
 from sweep.envs.pomdp import FIDELITIES, check_action
 
 
 @dataclass(frozen=True)
 class WagnerEnvParams:
-    """Everything that defines the classical POMDP (defaults: the paper's)."""
+    """Every constant of the classical POMDP (defaults: the paper's, docs/model.md §2).
 
-    disturbance: str = "smooth"
-    obs: str = "no_wake"
-    sensors: tuple[float, ...] = WAGNER_SENSORS
+    ``wake_input`` and ``pressure_factor`` are the model's fidelity switches (docs/model.md
+    §7); ``None`` takes them from ``fidelity``.
+    """
+
     fidelity: str = "paper"
     terminate_on_lift: bool = True
     n_steps: int = 200
     tau: float = 0.1
     alpha_ddot_max: float = 0.1
     lift_scale: float = 0.02
-    pressure_scale: float = WAGNER_PRESSURE_SCALE
+    pivot: float = 0.0
+    wake_input: str | None = None
+    pressure_factor: str | None = None
 
     def __post_init__(self) -> None:
         check_choice("fidelity", self.fidelity, FIDELITIES)
-        object.__setattr__(self, "sensors", tuple(float(s) for s in self.sensors))
+        check_positive_int("n_steps", self.n_steps, 1)
+        for name in ("tau", "alpha_ddot_max", "lift_scale"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and v > 0):
+                raise ConfigError(f"env.kwargs.{name} must be a positive number, got {v!r}")
+        code = self.fidelity == "authors_code"
+        if self.wake_input is None:
+            object.__setattr__(self, "wake_input", "held" if code else "zoh")
+        if self.pressure_factor is None:
+            object.__setattr__(self, "pressure_factor", "authors_code" if code else "paper")
 
     def model_params(self) -> WagnerParams:
-        code = self.fidelity == "authors_code"
         return WagnerParams(
             tau=self.tau,
-            wake_input="held" if code else "zoh",
-            pressure_factor="authors_code" if code else "paper",
+            pivot=self.pivot,
+            wake_input=str(self.wake_input),
+            pressure_factor=str(self.pressure_factor),
         )
 
 
-@dataclass
 class WagnerPOMDP:
-    """Batched classical POMDP: ``reset(h_ddot)`` then ``step(actions)``; no randomness."""
+    """Batched classical POMDP: ``reset(h_ddot)`` then ``step(actions)``; no randomness.
 
-    params: WagnerEnvParams = field(default_factory=WagnerEnvParams)
+    ``obs_set`` computes its extras (:class:`~sweep.envs.observations.ObservationSet`);
+    ``disturbance`` draws ḧ sequences (used by the env and batched evaluation).
+    """
 
-    def __post_init__(self) -> None:
-        p = self.params
+    def __init__(
+        self,
+        params: WagnerEnvParams | None = None,
+        disturbance: Disturbance | None = None,
+        obs_set: ObservationSet | None = None,
+    ) -> None:
+        self.params = p = params or WagnerEnvParams()
         self.model = WagnerModel(p.model_params())
-        self.obs_set = wagner_observation_set(p.obs, p.sensors)
-        self.disturbance = make_disturbance(
-            p.disturbance, p.n_steps, p.tau, "n+1" if p.fidelity == "authors_code" else "n"
-        )
+        self.obs_set = obs_set or ObservationSet()
+        self.disturbance = disturbance or NoDisturbance(p.n_steps, p.tau)
         self._m = self._output_matrix()
         self.x = np.zeros((1, 6))
         self.k = 0
@@ -90,14 +103,7 @@ class WagnerPOMDP:
         obs[:, 0] = m[:, I_ALPHA]
         obs[:, 1] = m[:, I_ADOT]
         obs[:, 2] = m[:, 6] / p.lift_scale
-        if p.obs == "pressure":
-            # Δp is linear in (x, u): probe it with unit vectors (exact, done once).
-            eye = np.eye(8)
-            dp = mod.pressure(eye[:, :6], eye[:, 6:], np.array(p.sensors))
-            obs[:, 3:] = dp / p.pressure_scale
-        elif p.obs == "full_wake":
-            for j, i in enumerate((I_AEFF, I_W1, I_W2)):
-                obs[i, 3 + j] = 1.0
+        obs[:, 3:] = self.obs_set.wagner_rows(mod)
         return m
 
     @property
@@ -146,15 +152,19 @@ class WagnerEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, **kwargs) -> None:
+    def __init__(
+        self,
+        disturbance: Disturbance | None = None,
+        obs: ObservationSet | None = None,
+        **kwargs: Any,
+    ) -> None:
         super().__init__()
         self.params = WagnerEnvParams(**kwargs)
-        self.core = WagnerPOMDP(self.params)
+        self.core = WagnerPOMDP(self.params, disturbance, obs)
         n = self.core.obs_size
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
         self.obs_names = self.core.obs_set.names
-        self._a = np.zeros(1)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

@@ -1,56 +1,67 @@
-"""Agents of a cell: the SB3 TD3 constructor arguments (SPEC §4) and the baselines."""
+"""Agents of a cell: SB3 TD3 built from ``conf/agent/td3.yaml`` and the baselines.
+
+The TD3 hyper-parameters live in that one YAML file (docs/model.md §4); its keys are
+``stable_baselines3.TD3`` constructor arguments, so this module only turns the two that
+YAML cannot spell (``train_freq`` as a tuple, the action noise object) into SB3's types.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from sweep.config import SweepConfig, env_spec
-from sweep.controllers import make_controller
 from sweep.rollouts import spec_lift_index
 
 
-def td3_kwargs(cfg: SweepConfig) -> dict[str, Any]:
-    """Keyword arguments of ``stable_baselines3.TD3`` for this cell (without ``env``).
+def sb3_td3_kwargs(
+    seed: int, action_noise_std: float, train_freq: Any, **params: Any
+) -> dict[str, Any]:
+    """Keyword arguments of ``stable_baselines3.TD3`` (without ``env``) from the YAML values.
 
-    Every value of SPEC §4 is set explicitly: SB3 ≥ 2.3 changed the defaults of
+    Every value of docs/model.md §4 is set explicitly: SB3 ≥ 2.3 changed the defaults of
     ``train_freq`` and ``gradient_steps``, and its target noise default is 0.2.
     """
-    from stable_baselines3.common.noise import NormalActionNoise
+    from stable_baselines3.common.noise import NormalActionNoise  # noqa: PLC0415
 
-    t = cfg.agent.td3
-    freq, unit = t.train_freq
-    return {
-        "policy": t.policy,
-        "learning_rate": t.learning_rate,
-        "buffer_size": t.buffer_size,
-        "learning_starts": t.learning_starts,
-        "batch_size": t.batch_size,
-        "tau": t.tau,
-        "gamma": t.gamma,
-        "train_freq": (int(freq), str(unit)),
-        "gradient_steps": t.gradient_steps,
-        "action_noise": NormalActionNoise(np.zeros(1), t.action_noise_std * np.ones(1)),
-        "policy_delay": t.policy_delay,
-        "target_policy_noise": t.target_policy_noise,
-        "target_noise_clip": t.target_noise_clip,
-        "policy_kwargs": {"net_arch": list(t.net_arch)},
-        "replay_buffer_kwargs": {"handle_timeout_termination": True},
-        "seed": cfg.seed,
-        "device": "cpu",
-        "verbose": 0,
-    }
+    freq, unit = train_freq
+    kw = {k: _plain(v) for k, v in params.items()}
+    kw.update(
+        train_freq=(int(freq), str(unit)),
+        action_noise=NormalActionNoise(np.zeros(1), action_noise_std * np.ones(1)),
+        seed=seed,
+    )
+    kw.setdefault("device", "cpu")
+    kw.setdefault("verbose", 0)
+    return kw
 
 
-def make_td3(cfg: SweepConfig, env: gym.Env):
-    from stable_baselines3 import TD3
+def make_td3(env: gym.Env, seed: int, **params: Any):
+    """A ``stable_baselines3.TD3`` on ``env`` (the constructor of conf/agent/td3.yaml)."""
+    from stable_baselines3 import TD3  # noqa: PLC0415
 
-    return TD3(env=env, **td3_kwargs(cfg))
+    return TD3(env=env, **sb3_td3_kwargs(seed, **params))
+
+
+def td3_kwargs(cfg: SweepConfig) -> dict[str, Any]:
+    """The SB3 ``TD3`` keyword arguments of a cell (without ``env``)."""
+    return sb3_td3_kwargs(cfg.seed, **cfg.agent.params)
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
 
 
 def baseline_controller(cfg: SweepConfig):
-    """The baseline controller of a cell (``agent`` none | lqg | lqg_designed | proportional)."""
-    kw = {"gain": cfg.agent.gain} if cfg.agent.gain is not None else {}
-    return make_controller(cfg.agent.name, spec_lift_index(env_spec(cfg)), **kw)
+    """The baseline controller of a cell, built from its agent option with the env's
+    constants as context (the lift's index in the stacked observation, τ, α̈_max, s_L)."""
+    kw = cfg.env.kwargs
+    context = {k: kw[k] for k in ("tau", "alpha_ddot_max", "lift_scale") if k in kw}
+    return cfg.agent.build(lift_index=spec_lift_index(env_spec(cfg)), **context)

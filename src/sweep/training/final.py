@@ -38,7 +38,7 @@ def load_controller(run: RunDir, cfg: SweepConfig, checkpoint: str | int = "late
     """(controller, checkpoint step or None) of a run: its baseline or its TD3 policy."""
     from sweep.controllers import PolicyController
 
-    if cfg.agent.name != "td3":
+    if not cfg.agent.trained:
         return baseline_controller(cfg), None
     from stable_baselines3 import TD3
 

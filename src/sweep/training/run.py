@@ -20,7 +20,7 @@ from sweep.config import SweepConfig, cell, env_spec, validate
 from sweep.controllers import PolicyController
 from sweep.envs import make_env
 from sweep.rollouts import evaluate
-from sweep.training.agents import baseline_controller, make_td3
+from sweep.training.agents import baseline_controller
 from sweep.training.callbacks import (
     CheckpointEvalCallback,
     Clock,
@@ -67,9 +67,7 @@ def checkpoint_rows(cfg: SweepConfig, controller, step: int, clock: Clock) -> li
 
 
 def write_config(run: RunDir, cfg: SweepConfig, command: str) -> None:
-    node = OmegaConf.create(
-        {"cell": cell(cfg), **OmegaConf.to_container(OmegaConf.structured(cfg))}
-    )
+    node = OmegaConf.create({"cell": cell(cfg), **cfg.to_dict()})
     text = OmegaConf.to_yaml(node)
     atomic_write_text(run.config, text)
     if not run.command.exists():
@@ -94,14 +92,11 @@ def run_cell(cfg: SweepConfig, out_dir: str | os.PathLike, command: str = "") ->
         return status
     run.path.mkdir(parents=True, exist_ok=True)
     write_config(run, cfg, command)
-    try:
-        import torch
+    import torch
 
-        torch.set_num_threads(max(1, cfg.torch_threads))
-    except ImportError:  # baselines need no torch
-        pass
+    torch.set_num_threads(max(1, cfg.torch_threads))
     if status.get("state") != "done":
-        if cfg.agent.name == "td3":
+        if cfg.agent.trained:
             status = _train(cfg, run, status, label)
         else:
             status = _baseline(cfg, run)
@@ -149,7 +144,7 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
         # A fresh start (or a crash before the first checkpoint): nothing to keep.
         for f in (run.evaluations, run.train_episodes):
             f.unlink(missing_ok=True)
-        model = make_td3(cfg, env)
+        model = cfg.agent.build(env=env, seed=cfg.seed)
         start = 0
     else:
         log.info("resume %s from step %d", label, latest)
