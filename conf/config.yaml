@@ -1,5 +1,6 @@
 # Root config of `python -m sweep.launch`. Every value is typed by sweep.config.SweepConfig.
-# Defaults give the paper's setting: the Wagner env, TD3, paper budgets and fidelity.
+# Defaults give the paper's setting: the Wagner env, TD3, paper budgets and fidelity;
+# `forcing` (the viscous env's pulse forcing) is the authors' code's, which the Table needs.
 defaults:
   - sweep_schema
   - env: wagner
@@ -8,6 +9,7 @@ defaults:
   - agent: td3
   - scale: paper
   - fidelity: paper
+  - forcing: authors_code
   - launcher: local
   - _self_
   - optional experiment: null

@@ -7,7 +7,8 @@ values, beside a few *metadata* keys that describe the option rather than config
 - ``name``: the option's name (as in the run folder's path);
 - ``env`` (disturbances) or ``envs`` (observation sets, agents): the env(s) it fits;
 - ``eval`` (disturbances): the checkpoint-evaluation disturbances of a cell trained on it;
-- ``label`` (agents): the agent's label in the run folder's path.
+- ``label`` (agents): the agent's label in the run folder's path; ``trained``: a learning agent
+  (built with the env and the seed, then trained) rather than a fixed controller.
 
 :func:`build` calls the constructor with the other keys plus the *context* the caller
 injects (the env's ``n_steps`` and ``tau``, a controller's ``lift_index`` …; only the ones
@@ -31,7 +32,7 @@ import yaml
 from sweep.config_errors import ConfigError
 
 CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
-METADATA = ("name", "env", "envs", "eval", "label")
+METADATA = ("name", "env", "envs", "eval", "label", "trained")
 BUILT_GROUPS = ("disturbance", "obs", "agent")
 
 

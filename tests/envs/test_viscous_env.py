@@ -10,18 +10,17 @@ from gymnasium.utils.env_checker import check_env
 
 from sweep.config_errors import ConfigError
 from sweep.controllers.base import NoControl, Proportional, lift_index
-from sweep.envs import make_env
-from sweep.envs.pulses import (
-    FORCING,
-    PulseRanges,
-    RandomPulses,
-    make_pulse_disturbance,
-)
+from sweep.envs import make_disturbance, make_env, make_obs
+from sweep.envs.pulses import FORCING, PulseRanges, RandomPulses
 from sweep.envs.viscous import ViscousEnvParams, reward, violations
 from sweep.flow import PulseParams
 from sweep.rollouts import evaluate
 
 TAU = 0.03
+
+
+def make_pulse_disturbance(name, **params):
+    return make_disturbance(name, env="viscous", **params)
 
 
 def run_episode(env, policy=lambda obs: np.zeros(1), seed=0):
@@ -196,7 +195,7 @@ def test_representative_and_extreme_pulses_are_the_specs():
 
 
 def test_paper_text_forcing_is_an_option():
-    (p, _) = make_pulse_disturbance("representative", forcing="paper_text").sample(None)
+    (p, _) = make_disturbance("representative", "viscous", forcing="paper_text").sample(None)
     assert (p.x0, p.sigma_t, p.amp_x, p.normalisation) == (-0.5, 0.2, 1.5, "paper_text")
     env = make_env("viscous", disturbance="two_pulses", forcing="paper_text", n_steps=1)
     env.reset(seed=3)
@@ -231,24 +230,34 @@ def test_same_seed_same_pulses_different_seed_different():
 
 
 @pytest.mark.parametrize(
-    "kwargs,needle",
+    "make,needle",
     [
-        ({"obs": "full_wake"}, "full_wake' is not available for env=viscous"),
-        ({"obs": "vorticity"}, "allowed: 'no_wake', 'pressure'"),
-        ({"disturbance": "smooth"}, "unknown disturbance for env=viscous 'smooth'"),
-        ({"forcing": "text"}, "unknown forcing 'text'"),
-        ({"fidelity": "code"}, "unknown fidelity 'code'"),
-        ({"pulse_ranges": {"sigma": [0.0, 0.1]}}, "pulse widths must be positive"),
-        ({"pulse_ranges": {"y0": [-0.6, 0.25]}}, "y0 = -0.6 lies outside the flow solver's box"),
-        ({"pulse_ranges": {"sigmas": [0.04, 0.1]}}, "unknown pulse_ranges key(s) ['sigmas']"),
-        ({"sensors": [0.0, 0.7]}, "x̂ ∈ [-0.5, 0.5]: [0.7]"),
-        ({"solver": {"dt": 0.007}}, "whole number of solver steps"),
-        ({"disturbance": "custom"}, "needs a list of pulses"),
+        (lambda: make_env("viscous", obs="full_wake"), "obs=full_wake is not available for env=vi"),
+        (lambda: make_env("viscous", obs="vorticity"), "allowed: no_wake, pressure"),
+        (lambda: make_env("viscous", disturbance="smooth"), "disturbance=smooth is not available"),
+        (lambda: make_env("viscous", forcing="text"), "unknown forcing 'text'; allowed: authors_c"),
+        (lambda: make_env("viscous", fidelity="code"), "unknown fidelity 'code'"),
+        (
+            lambda: make_pulse_disturbance("two_pulses", ranges={"sigma": [0.0, 0.1]}),
+            "pulse widths must be positive",
+        ),
+        (
+            lambda: make_pulse_disturbance("two_pulses", ranges={"y0": [-0.6, 0.25]}),
+            "y0 = -0.6 lies outside the flow solver's box",
+        ),
+        (
+            lambda: make_pulse_disturbance("one_pulse", ranges={"sigmas": [0.04, 0.1]}),
+            "unknown pulse_ranges key(s) ['sigmas']",
+        ),
+        (lambda: make_pulse_disturbance("one_pulse", sigma=1), "unknown parameter(s) sigma"),
+        (lambda: make_obs("pressure", "viscous", sensors=[0.0, 0.7]), "inside the plate"),
+        (lambda: make_env("viscous", solver={"dt": 0.007}), "whole number of solver steps"),
+        (lambda: make_pulse_disturbance("custom"), "needs a list of pulses"),
     ],
 )
-def test_bad_parameters_fail_with_a_clear_message(kwargs, needle):
+def test_bad_parameters_fail_with_a_clear_message(make, needle):
     with pytest.raises(ConfigError) as err:
-        make_env("viscous", **kwargs)
+        make()
     assert needle in str(err.value)
 
 
@@ -267,7 +276,7 @@ GOOD = {"y0": 0.0, "sigma_x": 0.05, "sigma_y": 0.05, "t0": 0.5, "amp_x": 1.0, "a
 )
 def test_bad_custom_pulses_fail_with_a_clear_message(change, needle):
     with pytest.raises(ConfigError) as err:
-        make_env("viscous", disturbance="custom", pulses=[{**GOOD, **change}])
+        make_pulse_disturbance("custom", pulses=[{**GOOD, **change}])
     assert needle in str(err.value)
 
 
@@ -311,7 +320,7 @@ def test_vorticity_snapshots_on_request():
 
 
 def test_solver_blow_up_ends_the_episode_as_a_violation():
-    """The text's forcing (28–42× the code's impulse) runs away at Δt_s = 0.006 (SPEC §3)."""
+    """The text's forcing (28–42× the code's impulse) runs away at Δt_s = 0.006 (docs/model.md §3)."""
     env = make_env(
         "viscous", disturbance="representative", forcing="paper_text", terminate_on_lift=False
     )

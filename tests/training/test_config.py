@@ -1,4 +1,5 @@
-"""Every config group option composes and instantiates; TD3 receives exactly SPEC §4."""
+"""Every config group option composes and builds its object; config.yaml rebuilds the env;
+TD3 receives exactly the values of docs/model.md §4."""
 
 from pathlib import Path
 
@@ -7,13 +8,26 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
+from sweep.components import BUILT_GROUPS as BUILT
+from sweep.components import fits
 from sweep.config import SweepConfig, cell_dir, env_spec, register, validate
 from sweep.config_errors import ConfigError
-from sweep.launch import CONF_DIR
+from sweep.envs import ENVS
+from sweep.launch import CONF_DIR, resolve_config
 from sweep.training.agents import td3_kwargs
 
 register()
-GROUPS = ("env", "disturbance", "obs", "agent", "scale", "fidelity", "launcher", "experiment")
+GROUPS = (
+    "env",
+    "disturbance",
+    "obs",
+    "agent",
+    "scale",
+    "fidelity",
+    "forcing",
+    "launcher",
+    "experiment",
+)
 
 
 def options(group):
@@ -23,7 +37,7 @@ def options(group):
 def load(*overrides) -> SweepConfig:
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=list(overrides))
-    return OmegaConf.to_object(cfg)
+    return resolve_config(cfg)
 
 
 def test_every_group_has_options():
@@ -31,33 +45,95 @@ def test_every_group_has_options():
         assert options(g), g
 
 
-@pytest.mark.parametrize("group", GROUPS)
-def test_every_option_composes_validates_and_instantiates(group):
+def cases():
+    """Every option of every group, with each env it fits."""
+    for group in GROUPS:
+        for opt in options(group):
+            if opt.startswith("default_for_"):
+                continue
+            for env in ENVS:
+                if group in BUILT and not fits(group, opt, env):
+                    continue
+                if group == "env" and opt != env:
+                    continue
+                yield group, opt, env
+
+
+def episode(env, seed=3, steps=4):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for k in range(steps):
+        obs, r, *_ = env.step(np.array([0.3 * (-1) ** k]))
+        out += [obs, np.array([r])]
+    return np.concatenate([np.ravel(o) for o in out])
+
+
+@pytest.mark.parametrize("group, opt, env", list(cases()), ids=lambda v: str(v))
+def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, tmp_path):
+    """Compose the option with an env it fits, build what it names, write the run's
+    config.yaml and rebuild the env from config.yaml alone: the same episode."""
+    from sweep.config import env_spec
     from sweep.envs import make_env
     from sweep.training.agents import baseline_controller
+    from sweep.training.final import load_run_config
+    from sweep.training.rundir import RunDir
+    from sweep.training.run import write_config
 
-    for opt in options(group):
-        if opt.startswith("default_for_"):
-            continue
-        over = [f"{group}={opt}"]
-        if group == "disturbance":
-            over.append(f"env={'viscous' if opt in VISCOUS_DIST else 'wagner'}")
-        if group == "obs" and opt == "full_wake":
-            over.append("env=wagner")
-        cfg = load(*over)
-        validate(cfg)
-        assert cell_dir(cfg).count("/") == 2
-        if cfg.env.name == "wagner":
-            env = make_env(**env_spec(cfg))
-            env.reset(seed=0)
-            env.step(np.zeros(1))
-            if cfg.agent.name == "td3":
-                assert td3_kwargs(cfg)["learning_starts"] == cfg.scale.learning_starts
-            else:
-                baseline_controller(cfg).reset(1)
+    over = [f"{group}={opt}"] if group != "env" else []
+    if (group, opt) == ("disturbance", "custom"):
+        over.append("disturbance.pulses=[{y0:-0.1,sigma_x:0.05,sigma_y:0.05,t0:0.1,amp_x:1,amp_y:1}]")
+    cfg = load(f"env={env}", *over, "scale=smoke")
+    env = cfg.env.name  # an experiment may choose its env
+    validate(cfg)
+    assert cell_dir(cfg).count("/") == 2
+    if cfg.agent.trained:
+        assert td3_kwargs(cfg)["learning_starts"] == cfg.scale.learning_starts
+    else:
+        baseline_controller(cfg).reset(1)
+    write_config(RunDir(tmp_path), cfg, "test")
+    text = (tmp_path / "config.yaml").read_text()
+    assert "${" not in text  # resolved: every value is written out
+    stored = load_run_config(RunDir(tmp_path))
+    for key, value in cfg.env.kwargs.items():  # every POMDP constant is recorded
+        assert stored.env.kwargs[key] == value, key
+    assert stored.disturbance.node == cfg.disturbance.node
+    assert stored.obs.node == cfg.obs.node
+    if env == "viscous" and group not in ("disturbance", "obs", "env"):
+        return  # the viscous env's rebuild is covered by its own options (seconds each)
+    spec = env_spec(cfg, n_steps=4) if env == "viscous" else env_spec(cfg)
+    again = env_spec(stored, n_steps=4) if env == "viscous" else env_spec(stored)
+    np.testing.assert_array_equal(episode(make_env(**spec)), episode(make_env(**again)))
 
 
-VISCOUS_DIST = {"one_pulse", "two_pulses", "three_pulses", "representative", "extreme"}
+def test_config_yaml_records_every_constant_of_both_pomdps():
+    """The env constructors' parameters all appear in conf/env/*.yaml's kwargs."""
+    from dataclasses import fields
+
+    from sweep.envs.viscous import ViscousEnvParams
+    from sweep.envs.wagner import WagnerEnvParams
+    from sweep.flow import SolverParams
+
+    for env, params in (("wagner", WagnerEnvParams), ("viscous", ViscousEnvParams)):
+        kw = load(f"env={env}").env.kwargs
+        assert {f.name for f in fields(params)} == set(kw), env
+    solver = load("env=viscous").env.kwargs["solver"]
+    assert {f.name for f in fields(SolverParams)} == set(solver)
+    assert SolverParams(**solver) == SolverParams()
+
+
+def test_sensors_on_the_command_line():
+    cfg = load("obs=pressure", "obs.sensors=[-0.25,0,0.25,0.4]")
+    validate(cfg)
+    from sweep.config import env_spec
+    from sweep.envs import make_env
+
+    env = make_env(**env_spec(cfg))
+    assert env.obs_names == ("alpha", "alpha_dot", "lift", "dp@-0.25", "dp@0", "dp@0.25", "dp@0.4")
+    assert env.observation_space.shape == (7,)
+    v = load("env=viscous", "obs=pressure")
+    assert v.obs.node["sensors"] == pytest.approx(np.linspace(-0.2, 0.2, 7).tolist(), abs=1e-11)
+    a = load("env=viscous", "obs=pressure", "fidelity=authors_code")
+    assert a.obs.node["sensors"] == pytest.approx(np.linspace(-0.3, 0.3, 7).tolist(), abs=1e-12)
 
 
 SPEC_TD3 = dict(
@@ -112,12 +188,12 @@ def test_budgets_and_env_defaults():
     assert load("env=viscous", "memory=2").memory == 2
 
 
-def test_cross_group_mismatches_are_rejected():
-    with pytest.raises(ConfigError, match="belongs to env=viscous"):
+def test_cross_group_mismatches_are_rejected_with_the_allowed_options():
+    with pytest.raises(ConfigError, match="two_pulses is not available for env=wagner.*smooth"):
         validate(load("env=wagner", "disturbance=two_pulses"))
-    with pytest.raises(ConfigError, match="obs=full_wake is not available for env=viscous"):
+    with pytest.raises(ConfigError, match="full_wake is not available .*: no_wake, pressure$"):
         validate(load("env=viscous", "obs=full_wake"))
-    with pytest.raises(ConfigError, match="designed for env=wagner"):
+    with pytest.raises(ConfigError, match="agent=lqg is not available for env=viscous.*p025"):
         validate(load("env=viscous", "agent=lqg"))
 
 

@@ -269,6 +269,11 @@ def custom_pulses(
     """Explicit pulses: each a mapping with keys y0, sigma_x, sigma_y, t0, amp_x, amp_y
     (required) and x0, sigma_t (default: ``forcing``'s)."""
     forcing = as_forcing(forcing)
+    if not pulses:
+        raise ConfigError(
+            "disturbance=custom needs a list of pulses, e.g. disturbance.pulses="
+            "[{y0:-0.1,sigma_x:0.05,sigma_y:0.05,t0:0.5,amp_x:1,amp_y:1}]"
+        )
     out = []
     for i, spec in enumerate(pulses):
         spec = dict(spec)
