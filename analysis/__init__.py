@@ -15,7 +15,7 @@ Layers, one module per concept:
 - :mod:`analysis.tables` — Markdown, LaTeX and CSV tables (the viscous Table, the summary);
 - :mod:`analysis.registry` — what each figure needs (cells, files, seeds, command);
 - :mod:`analysis.wagner_figures`, :mod:`analysis.viscous_figures` — the paper's figures;
-- :mod:`analysis.figures` — the registry of SPEC §6 and :func:`~analysis.figures.make_all`;
+- :mod:`analysis.figures` — the registry of docs/model.md §6 and :func:`~analysis.figures.make_all`;
 - ``python -m analysis --runs DIR --out DIR`` — draws everything the runs allow.
 
 Why no rliable: rliable 1.2 needs ``arch<8`` and arch 7.2 fails to import with pandas 3

@@ -1,4 +1,4 @@
-"""The figure registry (SPEC §6) and :func:`make_all`, which draws what the runs allow.
+"""The figure registry (docs/model.md §6) and :func:`make_all`, which draws what the runs allow.
 
 Every entry names the figure, the roles it needs (:class:`analysis.registry.Need`: the
 canonical experiment, the cells as filters on the ``cell`` keys, the files, the seeds and

@@ -34,6 +34,42 @@ OBS_COLORS: dict[str, tuple[float, float, float]] = {
     "full_wake": VIOLET,
 }
 OBS_LABELS = {"no_wake": "no wake info", "pressure": "pressure", "full_wake": "full wake"}
+# Observation sets the paper does not have (a user's own conf/obs file) take these colours,
+# in order of their names, after the paper's three.
+EXTRA_COLORS = (
+    (0.85, 0.37, 0.0),
+    (0.0, 0.6, 0.6),
+    (0.6, 0.4, 0.2),
+    (0.9, 0.0, 0.6),
+    (0.4, 0.4, 0.0),
+    (0.3, 0.3, 0.9),
+)
+
+
+def obs_color(obs: str, present: list[str] | tuple[str, ...] = ()) -> tuple[float, float, float]:
+    """The paper's colour of an observation set; unknown sets cycle through EXTRA_COLORS by
+    their rank among the unknown names ``present`` (so one figure never repeats a colour)."""
+    if obs in OBS_COLORS:
+        return OBS_COLORS[obs]
+    unknown = sorted({o for o in present if o not in OBS_COLORS} | {obs})
+    return EXTRA_COLORS[unknown.index(obs) % len(EXTRA_COLORS)]
+
+
+def obs_label(obs: str) -> str:
+    """Legend text of an observation set (its name, underscores as spaces, if unknown)."""
+    return OBS_LABELS.get(obs, obs.replace("_", " "))
+
+
+def obs_order(obs: str) -> tuple[int, str]:
+    """Sort key: the paper's sets in the paper's order, then the others by name."""
+    known = list(OBS_COLORS)
+    return (known.index(obs), obs) if obs in known else (len(known), obs)
+
+
+def disturbance_label(name: str) -> str:
+    """Legend text of a disturbance (its name, underscores as spaces, if unknown)."""
+    return DISTURBANCE_LABELS.get(name, name.replace("_", " "))
+
 
 PROPORTIONAL_COLORS: dict[float, tuple[float, float, float]] = {
     0.25: (1.0, 0.8, 0.0),
@@ -123,7 +159,7 @@ def agent_label(agent: str, obs: str | None = None) -> str:
         return "no control"
     if agent.startswith("lqg"):
         return "LQG" if agent == "lqg" else "LQG (designed)"
-    return f"RL ({OBS_LABELS.get(obs, obs)})" if obs else "RL"
+    return f"RL ({obs_label(obs)})" if obs else "RL"
 
 
 def agent_style(agent: str) -> dict[str, Any]:

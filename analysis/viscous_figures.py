@@ -20,16 +20,17 @@ from .registry import Output, Selector, save
 from .style import (
     BLACK,
     DARK_GREY,
-    DISTURBANCE_LABELS,
     LABELS,
-    OBS_COLORS,
-    OBS_LABELS,
     PAPER_RC,
     PULSE_LINESTYLES,
     TEXT_WIDTH,
     agent_label,
     agent_style,
+    disturbance_label,
     gain_of,
+    obs_color,
+    obs_label,
+    obs_order,
 )
 from .tables import viscous_table, viscous_table_text, write_table
 from .wagner_figures import _episode, _letter, best_rl_series
@@ -55,6 +56,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             sharey=True,
             layout="constrained",
         )
+        present = sorted(ev["obs"].unique(), key=obs_order)
         for j, dist in enumerate(columns):
             ax = axes[0, j]
             rows = ev[ev["disturbance"] == dist]
@@ -63,19 +65,19 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                 plots.training_curve(
                     curve,
                     ax,
-                    color=OBS_COLORS.get(obs, BLACK),
+                    color=obs_color(obs, present),
                     linestyle=PULSE_LINESTYLES.get(evd, "-."),
                 )
-            ax.set_title(f"{_letter(j)} trained on {DISTURBANCE_LABELS[dist]}")
+            ax.set_title(f"{_letter(j)} trained on {disturbance_label(dist)}")
             ax.set_xlabel(LABELS["step"])
             ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
         axes[0, 0].set_ylabel(LABELS["return"])
-        obs_present = [o for o in OBS_COLORS if (ev["obs"] == o).any()]
+        obs_present = present
         evd_present = [d for d in PULSES if (ev["eval_disturbance"] == d).any()]
-        handles = [Line2D([], [], color=OBS_COLORS[o]) for o in obs_present]
+        handles = [Line2D([], [], color=obs_color(o, present)) for o in obs_present]
         handles += [Line2D([], [], color=BLACK, linestyle=PULSE_LINESTYLES[d]) for d in evd_present]
-        texts = [OBS_LABELS[o] for o in obs_present]
-        texts += [f"eval. {DISTURBANCE_LABELS[d]}" for d in evd_present]
+        texts = [obs_label(o) for o in obs_present]
+        texts += [f"eval. {disturbance_label(d)}" for d in evd_present]
         fig.legend(handles, texts, loc="outside upper center", ncols=len(handles))
         return save(fig, out, stem)
 
@@ -87,9 +89,10 @@ def _controllers(episodes: pd.DataFrame) -> list[tuple[str, pd.DataFrame, dict]]
     for agent in sorted(base["agent"].unique(), key=lambda a: (gain_of(a) or -1.0, a)):
         out.append((agent_label(agent), base[base["agent"] == agent], agent_style(agent)))
     rl = episodes[episodes["agent"] == "td3"]
-    for obs in sorted(rl["obs"].unique(), key=lambda o: list(OBS_COLORS).index(o)):
-        style = {"color": OBS_COLORS.get(obs, BLACK)}
-        text = "RL with\npressure" if obs == "pressure" else f"RL\n{OBS_LABELS.get(obs, obs)}"
+    present = sorted(rl["obs"].unique(), key=obs_order)
+    for obs in present:
+        style = {"color": obs_color(obs, present)}
+        text = "RL with\npressure" if obs == "pressure" else f"RL\n{obs_label(obs)}"
         out.append((text, rl[rl["obs"] == obs], style))
     return out
 
@@ -126,7 +129,7 @@ def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> li
         axes[1].set_xlim(-0.6, len(groups) - 0.4)
         axes[0].legend(
             [Line2D([], [], color=BLACK, linestyle=PULSE_LINESTYLES[d]) for d in PULSES],
-            [DISTURBANCE_LABELS[d] for d in PULSES],
+            [disturbance_label(d) for d in PULSES],
             loc="lower right",
             ncols=3,
         )
@@ -178,7 +181,7 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
                 style = agent_style(agent)
                 for i, q in enumerate(("alpha_ddot", "alpha", "c_L")):
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
-            axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[label]} episode")
+            axes[0, j].set_title(f"{_letter(j)} {disturbance_label(label)} episode")
             axes[-1, j].set_xlabel(LABELS["t"])
         handles, texts = axes[-1, 0].get_legend_handles_labels()
         fig.legend(handles, texts, loc="outside upper center", ncols=len(texts))
@@ -239,7 +242,7 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
                     ax.lines[-1].set_path_effects(white)
                 box = {"facecolor": "white", "edgecolor": "none", "pad": 1.0}
                 ax.text(0.01, 0.95, f"$t = {t:.2f}$", transform=ax.transAxes, va="top", bbox=box)
-            axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[label]} episode")
+            axes[0, j].set_title(f"{_letter(j)} {disturbance_label(label)} episode")
             axes[-1, j].set_xlabel(LABELS["x"])
         for ax in axes[:, 0]:
             ax.set_ylabel(LABELS["y"])

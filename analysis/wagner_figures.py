@@ -20,18 +20,18 @@ from .metrics import best_seed, training_curve
 from .registry import Output, Selector, save
 from .style import (
     BLACK,
-    DISTURBANCE_LABELS,
     LABELS,
     MEMORY_LINESTYLES,
-    OBS_COLORS,
-    OBS_LABELS,
     PAPER_RC,
     RED,
     TEXT_WIDTH,
-    VIOLET,
     WAGNER_DISTURBANCE_LINESTYLES,
     agent_label,
     agent_style,
+    disturbance_label,
+    obs_color,
+    obs_label,
+    obs_order,
 )
 
 WAGNER_DISTURBANCES = ("smooth", "impulsive")
@@ -63,17 +63,17 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
         handles = {}
         for j, dist in enumerate(columns):
             rows = ev[ev["disturbance"] == dist]
-            order = {o: i for i, o in enumerate(OBS_COLORS)}
+            present = list(ev["obs"].unique())
             cells = rows.groupby(["obs", "memory"], sort=True)
-            for (obs, memory), cell in sorted(cells, key=lambda g: (order.get(g[0][0], 9), g[0])):
-                color = OBS_COLORS.get(obs, BLACK)
+            for (obs, memory), cell in sorted(cells, key=lambda g: (obs_order(g[0][0]), g[0])):
+                color = obs_color(obs, present)
                 ls = MEMORY_LINESTYLES.get(int(memory), "-.")
-                label = f"{OBS_LABELS.get(obs, obs)}, memory {int(memory)}"
+                label = f"{obs_label(obs)}, memory {int(memory)}"
                 for i, value in enumerate(("length", "return")):
                     curve = training_curve(cell, value=value, window=10)
                     plots.training_curve(curve, axes[i, j], color=color, linestyle=ls)
                 handles[label] = Line2D([], [], color=color, linestyle=ls)
-            axes[0, j].set_title(f"{_letter(j)} trained on {DISTURBANCE_LABELS[dist]}")
+            axes[0, j].set_title(f"{_letter(j)} trained on {disturbance_label(dist)}")
             axes[1, j].set_xlabel(LABELS["step"])
             for i, value in enumerate(("length", "return")):
                 axes[i, j].set_ylabel(LABELS[value])
@@ -89,10 +89,10 @@ def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple]]:
     several = rl[["obs", "memory"]].drop_duplicates().shape[0] > 1
     for dist in RL_TRAINING:
         for (obs, memory), rows in rl[rl["disturbance"] == dist].groupby(["obs", "memory"]):
-            text = f"RL trained on\n{DISTURBANCE_LABELS[dist]}"
+            text = f"RL trained on\n{disturbance_label(dist)}"
             if several:
-                text += f"\n({OBS_LABELS.get(obs, obs)}, m{int(memory)})"
-            groups.append((text, rows, OBS_COLORS.get(obs, VIOLET)))
+                text += f"\n({obs_label(obs)}, m{int(memory)})"
+            groups.append((text, rows, obs_color(obs)))
     return groups
 
 
@@ -196,7 +196,7 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
                 style = agent_style(agent)
                 for i, q in enumerate(quantities[1:], start=1):
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
-            axes[0, j].set_title(f"{_letter(j)} {DISTURBANCE_LABELS[dist]} disturbance")
+            axes[0, j].set_title(f"{_letter(j)} {disturbance_label(dist)} disturbance")
             axes[-1, j].set_xlabel(LABELS["t"])
         handles, texts = axes[-1, 0].get_legend_handles_labels()
         fig.legend(handles, texts, loc="outside upper center", ncols=len(texts))

@@ -1,5 +1,5 @@
 # @package _global_
-# Viscous baselines (SPEC §6): no control and proportional control with K_p = 0.25, 0.5,
+# Viscous baselines (docs/model.md §6): no control and proportional control with K_p = 0.25, 0.5,
 # 0.75, 1.0, on 100 episodes each of one, two and three pulses and on the Table's
 # representative and extreme episodes:
 #   python -m sweep.launch experiment=viscous_baselines -m

@@ -1,5 +1,5 @@
 # @package _global_
-# Viscous training curves (SPEC §6): TD3 trained on one / two pulses, with and without
+# Viscous training curves (docs/model.md §6): TD3 trained on one / two pulses, with and without
 # pressure, memory 4, evaluated at every checkpoint on one, two and three pulses; then the
 # final evaluations of the boxplots (10 episodes per policy) and the Table's two episodes:
 #   python -m sweep.launch experiment=viscous_curves -m seed=0-9

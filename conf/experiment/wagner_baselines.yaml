@@ -1,5 +1,5 @@
 # @package _global_
-# Wagner baselines (SPEC §6): no control, the paper's LQG and our designed LQG, 1000
+# Wagner baselines (docs/model.md §6): no control, the paper's LQG and our designed LQG, 1000
 # smooth and 1000 impulsive episodes each (boxplots and single episodes):
 #   python -m sweep.launch experiment=wagner_baselines -m
 defaults:

@@ -1,5 +1,5 @@
 # @package _global_
-# Wagner boxplots, RL part (SPEC §6): TD3 with full wake and memory 2 trained on smooth,
+# Wagner boxplots, RL part (docs/model.md §6): TD3 with full wake and memory 2 trained on smooth,
 # impulsive and mixed disturbances, each evaluated on 100 smooth and 100 impulsive episodes:
 #   python -m sweep.launch experiment=wagner_boxplots -m seed=0-9
 defaults:

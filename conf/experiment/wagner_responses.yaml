@@ -1,5 +1,5 @@
 # @package _global_
-# Impulse response with output-feedback control (SPEC §6): one ḧ impulse, LQG:
+# Impulse response with output-feedback control (docs/model.md §6): one ḧ impulse, LQG:
 #   python -m sweep.launch experiment=wagner_responses
 defaults:
   - override /env: wagner

@@ -1,4 +1,4 @@
-# The paper's budgets (SPEC §4): 1 000 000 steps (Wagner), 500 000 (viscous).
+# The paper's budgets (docs/model.md §4): 1 000 000 steps (Wagner), 500 000 (viscous).
 # The numbers are per env: env.budget.paper.
 name: paper
 eval_every: ${env.budget.paper.eval_every}

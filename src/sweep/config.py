@@ -10,7 +10,7 @@ Only ``sweep.launch`` sees a ``DictConfig``; it converts it to these plain objec
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
@@ -25,7 +25,7 @@ class Option:
 
     def __init__(self, group: str, node: Mapping[str, Any]) -> None:
         self.group = group
-        self.node = dict(node)
+        self.node = _plain(node)
         if "name" not in self.node:
             raise ConfigError(f"the {group} option {self.node!r} has no name")
 
@@ -57,6 +57,18 @@ class Option:
 
     def build(self, **context: Any) -> Any:
         return build(self.node, **context)
+
+
+def _plain(value: Any) -> Any:
+    """Plain dicts and lists all the way down (a node that interpolates a typed group,
+    such as ``forcing: ${forcing}``, comes out of OmegaConf as that group's dataclass)."""
+    if is_dataclass(value) and not isinstance(value, type):
+        value = asdict(value)
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
 
 
 @dataclass

@@ -68,7 +68,7 @@ def evaluate(
 
 def evaluate_sequential(controller, spec, seeds, terminate_on_lift=False, series=0):
     """Plain gymnasium rollouts, one episode at a time."""
-    env = make_env(**spec, terminate_on_lift=terminate_on_lift)
+    env = make_env(**{**spec, "terminate_on_lift": terminate_on_lift})
     tau = env.unwrapped.params.tau
     records, all_series = [], []
     for i, seed in enumerate(seeds):

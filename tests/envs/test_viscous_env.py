@@ -133,7 +133,7 @@ def test_pitch_angle_limit_ends_the_episode_with_the_penalty():
 
 
 def test_representative_episode_matches_the_paper_table():
-    """No control: the Table's return 58.8 and ‖c_L‖₁ = 0.247 (SPEC §3 tight check)."""
+    """No control: the Table's return 58.8 and ‖c_L‖₁ = 0.247 (docs/model.md §3 tight check)."""
     spec = {"env": "viscous", "memory": 4, "disturbance": "representative"}
     (rec,), _ = evaluate(NoControl(), spec, [0])
     print(f"representative, no control: return {rec['return']:.2f}, ‖c_L‖₁ {rec['cl_l1']:.4f}")

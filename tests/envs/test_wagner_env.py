@@ -192,6 +192,6 @@ def test_bad_actions_are_rejected():
         env.step(np.zeros(2))
     with pytest.raises(ValueError, match="finite"):
         env.step(np.array([np.nan]))
-    # Out-of-range actions are clipped, not errors (SPEC §1).
+    # Out-of-range actions are clipped, not errors (docs/model.md §1).
     _, _, _, _, info = env.step(np.array([5.0]))
     assert info["alpha_ddot"] == pytest.approx(0.1)

@@ -1,6 +1,6 @@
 """Long validation runs (slow): Wagner, box size, refinement, frame, the paper's Table.
 
-Acceptance items 5 and 6, the paper's Table (no control and P-control, SPEC §3), the
+Acceptance items 5 and 6, the paper's Table (no control and P-control, docs/model.md §3), the
 steady lift at 10° and a Theodorsen trend check. Values printed (``-s``) on the paper's
 grid when this was written (2026-12-13): c_L(0.3, 0.6, 0.9) = 0.5926, 0.6421, 0.6946
 (3.4, 4.0, 3.0 % below Wagner); box 2× within 0.17 % for t ≤ 0.8; Δx/2 changes c_L(0.6) by

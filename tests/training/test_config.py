@@ -56,6 +56,8 @@ def cases():
                     continue
                 if group == "env" and opt != env:
                     continue
+                if group == "experiment" and env != "wagner":
+                    continue  # an experiment chooses its env itself
                 yield group, opt, env
 
 
@@ -82,8 +84,8 @@ def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, t
     over = [f"{group}={opt}"] if group != "env" else []
     if (group, opt) == ("disturbance", "custom"):
         over.append("disturbance.pulses=[{y0:-0.1,sigma_x:0.05,sigma_y:0.05,t0:0.1,amp_x:1,amp_y:1}]")
-    cfg = load(f"env={env}", *over, "scale=smoke")
-    env = cfg.env.name  # an experiment may choose its env
+    cfg = load(*([f"env={env}"] if group != "experiment" else []), *over, "scale=smoke")
+    env = cfg.env.name  # an experiment chooses its env
     validate(cfg)
     assert cell_dir(cfg).count("/") == 2
     if cfg.agent.trained:
@@ -136,7 +138,7 @@ def test_sensors_on_the_command_line():
     assert a.obs.node["sensors"] == pytest.approx(np.linspace(-0.3, 0.3, 7).tolist(), abs=1e-12)
 
 
-SPEC_TD3 = dict(
+PAPER_TD3 = dict(
     policy="MlpPolicy",
     learning_rate=1e-3,
     buffer_size=1_000_000,
@@ -153,10 +155,10 @@ SPEC_TD3 = dict(
 
 
 @pytest.mark.parametrize("fidelity, target_noise", [("paper", 0.1), ("authors_code", 0.2)])
-def test_td3_kwargs_equal_spec(fidelity, target_noise):
+def test_td3_kwargs_equal_the_paper(fidelity, target_noise):
     cfg = load("agent=td3", f"fidelity={fidelity}", "scale=paper", "seed=7")
     kw = td3_kwargs(cfg)
-    for k, v in SPEC_TD3.items():
+    for k, v in PAPER_TD3.items():
         assert kw[k] == v, k
     assert kw["target_policy_noise"] == target_noise
     noise = kw["action_noise"]

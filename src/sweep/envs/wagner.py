@@ -1,4 +1,4 @@
-"""The classical (Wagner / Jones) POMDP of SPEC §2, batched, and its gymnasium env.
+"""The classical (Wagner / Jones) POMDP of docs/model.md §2, batched, and its gymnasium env.
 
 One step k (t_k = kτ, state x_k, action a_k ∈ [−1, 1]):
 

@@ -1,4 +1,4 @@
-"""Viscous flow solver: a flat plate pitching about its midchord at Re = 200 (SPEC §3).
+"""Viscous flow solver: a flat plate pitching about its midchord at Re = 200 (docs/model.md §3).
 
 Vorticity-form immersed-boundary projection (Taira & Colonius; Liska & Colonius) on an
 unbounded lattice, in the body-fixed frame: nodal vorticity ω, free-space streamfunction

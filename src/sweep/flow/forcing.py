@@ -1,11 +1,11 @@
-"""Pulsed point forces (SPEC §3 "Disturbance"), defined in wind-tunnel coordinates.
+"""Pulsed point forces (docs/model.md §3 "Disturbance"), defined in wind-tunnel coordinates.
 
 A pulse is a force per unit mass added to the momentum equation. With wind-tunnel
 coordinates (x, y) centred on the pivot, a body point (x̂, ŷ) at pitch angle α is
 x = x̂ cos α + ŷ sin α, y = −x̂ sin α + ŷ cos α, and a wind-tunnel vector (F_x, F_y) has body
 components (F_x cos α − F_y sin α, F_x sin α + F_y cos α).
 
-Two normalisations (SPEC §7, config ``fidelity``):
+Two normalisations (docs/model.md §7, config ``fidelity``):
 
 - ``"authors_code"`` (default):
   f = (A_x, A_y)/(2π σ_x σ_y) · exp(−½[(x−x₀)²/σ_x² + (y−y₀)²/σ_y²]) · exp(−(t−t₀)²/σ_t²),

@@ -117,10 +117,3 @@ def laplacian(grid: Grid, psi: np.ndarray) -> np.ndarray:
         psi[2:, 1:-1] + psi[:-2, 1:-1] + psi[1:-1, 2:] + psi[1:-1, :-2] - 4.0 * psi[1:-1, 1:-1]
     ) / grid.dx**2
     return out
-
-
-def edge_velocity(grid: Grid, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Velocity (u, v) = (∂ψ/∂y, −∂ψ/∂x) on the u- and v-edges (forward differences)."""
-    u = (psi[:, 1:] - psi[:, :-1]) / grid.dx
-    v = -(psi[1:, :] - psi[:-1, :]) / grid.dx
-    return u, v

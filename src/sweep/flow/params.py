@@ -1,4 +1,4 @@
-"""Parameters of the viscous solver (SPEC §3) and their stable cache key."""
+"""Parameters of the viscous solver (docs/model.md §3) and their stable cache key."""
 
 from __future__ import annotations
 

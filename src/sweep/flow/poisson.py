@@ -89,10 +89,6 @@ class LGFConvolution:
         )
         return sfft.fft(sfft.rfft(kernel, axis=0), axis=1)
 
-    @property
-    def transform_shape(self) -> tuple[int, int]:
-        return (self.px, self.py)
-
     def __call__(self, source: np.ndarray) -> np.ndarray:
         """ψ on the box (shape (nx, ny)) from the source restricted to the window.
 
