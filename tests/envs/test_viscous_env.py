@@ -320,7 +320,8 @@ def test_vorticity_snapshots_on_request():
 
 
 def test_solver_blow_up_ends_the_episode_as_a_violation():
-    """The text's forcing (28–42× the code's impulse) runs away at Δt_s = 0.006 (docs/model.md §3)."""
+    """The text's forcing (28–42× the code's impulse) runs away at Δt_s = 0.006
+    (docs/model.md §3)."""
     env = make_env(
         "viscous", disturbance="representative", forcing="paper_text", terminate_on_lift=False
     )

@@ -6,7 +6,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
-from omegaconf import OmegaConf
 
 from sweep.components import BUILT_GROUPS as BUILT
 from sweep.components import fits
@@ -78,12 +77,14 @@ def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, t
     from sweep.envs import make_env
     from sweep.training.agents import baseline_controller
     from sweep.training.final import load_run_config
-    from sweep.training.rundir import RunDir
     from sweep.training.run import write_config
+    from sweep.training.rundir import RunDir
 
     over = [f"{group}={opt}"] if group != "env" else []
     if (group, opt) == ("disturbance", "custom"):
-        over.append("disturbance.pulses=[{y0:-0.1,sigma_x:0.05,sigma_y:0.05,t0:0.1,amp_x:1,amp_y:1}]")
+        over.append(
+            "disturbance.pulses=[{y0:-0.1,sigma_x:0.05,sigma_y:0.05,t0:0.1,amp_x:1,amp_y:1}]"
+        )
     cfg = load(*([f"env={env}"] if group != "experiment" else []), *over, "scale=smoke")
     env = cfg.env.name  # an experiment chooses its env
     validate(cfg)
