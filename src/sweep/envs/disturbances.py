@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from sweep.config_errors import check_choice
+from sweep.config_errors import ConfigError, check_choice
 
 HDDOT_SCALE = 0.01  # the paper's s_ḧ
 SMOOTH_AMPLITUDES = ("n", "n+1")  # paper text: D_n/n; authors' code: D_n/(n+1)
@@ -137,6 +137,39 @@ class MixedDisturbance:
     def sample(self, rng: np.random.Generator) -> np.ndarray:
         smooth, impulsive = self.parts  # type: ignore[attr-defined]
         return (smooth if rng.random() < 0.5 else impulsive).sample(rng)
+
+
+@dataclass(frozen=True)
+class OneMinusCosGust:
+    """The discrete "1 − cos" gust of aircraft-loads practice, met by the plate in plunge.
+
+    A vertical gust of velocity w(t) = (w₀/2)(1 − cos 2π(t − t₀)/L) for t₀ ≤ t ≤ t₀ + L
+    (zero elsewhere; L is the gust length in chords, i.e. twice the gust gradient H, at
+    U = 1) changes the angle of attack as a plunge velocity ḣ = −w does (α_eff = α − ḣ/U
+    + …, docs/model.md §2). The env's input is piecewise-constant ḧ, so ḧ_k is the exact
+    mean over step k, (ḣ(t_{k+1}) − ḣ(t_k))/τ: ḣ then equals −w at every sample instant.
+    ``amplitude`` w₀ in U (positive: an up-gust, nose-up lift).
+    """
+
+    n_steps: int = 200
+    tau: float = 0.1
+    amplitude: float = 0.01
+    length: float = 5.0
+    start: float = 2.0
+
+    def __post_init__(self) -> None:
+        if not self.length > 0:
+            raise ConfigError(f"disturbance.length must be positive, got {self.length}")
+
+    def velocity(self, t: np.ndarray) -> np.ndarray:
+        """w(t), the gust's vertical velocity."""
+        s = (np.asarray(t, dtype=float) - self.start) / self.length
+        inside = (s >= 0.0) & (s <= 1.0)
+        return np.where(inside, 0.5 * self.amplitude * (1.0 - np.cos(2.0 * np.pi * s)), 0.0)
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        h_dot = -self.velocity(np.arange(self.n_steps + 1) * self.tau)
+        return np.diff(h_dot) / self.tau
 
 
 def _kwargs(params: Mapping[str, Any], what: str) -> dict[str, Any]:
