@@ -116,7 +116,7 @@ FIGURES: tuple[FigureSpec, ...] = (
                 ("evaluations",),
                 WAGNER_CURVES,
                 seeds=SEEDS_0_9,
-                relax=_OBS_MEM,
+                relax=(*_OBS_MEM, "disturbance"),  # other experiments: any training disturbance
             ),
         ),
     ),

@@ -48,7 +48,9 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
     solid memory 1 / dashed memory 2; each seed evaluated on its training disturbance."""
     ev = select(data.evaluations, "rl")
     ev = ev[ev["eval_disturbance"] == ev["disturbance"]]
-    columns = [d for d in WAGNER_DISTURBANCES if (ev["disturbance"] == d).any()]
+    trained = set(ev["disturbance"].unique())
+    columns = [d for d in WAGNER_DISTURBANCES if d in trained]
+    columns += sorted(trained - set(columns))  # a user's own disturbances, after the paper's
     if not columns:
         return []
     with plt.rc_context(PAPER_RC):
