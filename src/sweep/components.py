@@ -123,17 +123,18 @@ def resolve_option(root: Mapping[str, Any], group: str, name: str) -> dict[str, 
     the root's values, so an evaluation disturbance gets the run's fidelity and forcing,
     whether ``root`` is a freshly composed config or a stored ``config.yaml``.
     """
-    from omegaconf import OmegaConf  # noqa: PLC0415 (only the config layer needs it)
+    from omegaconf import DictConfig, OmegaConf  # noqa: PLC0415 (only the config layer)
 
     if OmegaConf.is_config(root):
-        container = OmegaConf.to_container(root, resolve=False)  # type: ignore[arg-type]
+        container = OmegaConf.to_container(root, resolve=False)
     else:
         container = copy.deepcopy(dict(root))
     ctx = OmegaConf.create(container)
+    assert isinstance(ctx, DictConfig)
     ctx[group] = raw_option(group, name)
     resolved = OmegaConf.to_container(ctx[group], resolve=True)
     assert isinstance(resolved, dict)
-    return resolved
+    return {str(k): v for k, v in resolved.items()}
 
 
 def default_root(env: str, fidelity: str = "paper", forcing: str | None = None) -> dict[str, Any]:

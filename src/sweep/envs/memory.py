@@ -26,9 +26,13 @@ class MemoryWrapper(gym.ObservationWrapper):
         super().__init__(env)
         self.memory = check_positive_int("memory", memory, 1)
         space = env.observation_space
+        if not isinstance(space, gym.spaces.Box) or space.shape is None:
+            raise TypeError(f"memory needs a Box observation space, got {space}")
         self.frame = space.shape[0]
         self.observation_space = gym.spaces.Box(
-            np.tile(space.low, self.memory), np.tile(space.high, self.memory), dtype=space.dtype
+            np.tile(space.low, self.memory),
+            np.tile(space.high, self.memory),
+            dtype=space.dtype,  # type: ignore[arg-type]
         )
         self._stack = np.zeros(self.frame * self.memory, dtype=space.dtype)
 
