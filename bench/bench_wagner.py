@@ -84,7 +84,7 @@ def reference_steps_per_s(steps: int) -> float:
     a = np.zeros(1, dtype=np.float32)
     t0 = time.perf_counter()
     for _ in range(steps):
-        _, _, term, trunc, _ = env.step(a)
+        _, _, _, trunc, _ = env.step(a)
         if trunc:
             env.reset()
     return steps / (time.perf_counter() - t0)

@@ -69,12 +69,12 @@ def _series(n=8):
 def test_impulse_response_marks_decisions_and_delayed_lift():
     s = _series()
     ax = plots.impulse_response(s, "c_L")
-    lift = [ln for ln in ax.lines if ln.get_marker() == "o"][0]
+    lift = next(ln for ln in ax.lines if ln.get_marker() == "o")
     # the decision at t_k used c_L,k−1: circles at t_0 … t_{n−2}
     assert lift.get_xdata() == pytest.approx(s["t"].to_numpy()[:-1])
     assert lift.get_ydata() == pytest.approx(s["c_L"].to_numpy()[:-1])
     ax = plots.impulse_response(s, "alpha_ddot", highlight_k=3)
-    dec = [ln for ln in ax.lines if ln.get_marker() == "x"][0]
+    dec = next(ln for ln in ax.lines if ln.get_marker() == "x")
     assert dec.get_xdata() == pytest.approx(s["t"].to_numpy()[1:])
     assert ax.lines[0].get_drawstyle() == "steps-post"  # α̈ piecewise constant
     verticals = [ln.get_xdata()[0] for ln in ax.lines if ln.get_linestyle() == ":"]

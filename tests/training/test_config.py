@@ -192,11 +192,11 @@ def test_budgets_and_env_defaults():
 
 
 def test_cross_group_mismatches_are_rejected_with_the_allowed_options():
-    with pytest.raises(ConfigError, match="two_pulses is not available for env=wagner.*smooth"):
+    with pytest.raises(ConfigError, match=r"two_pulses is not available for env=wagner.*smooth"):
         validate(load("env=wagner", "disturbance=two_pulses"))
-    with pytest.raises(ConfigError, match="full_wake is not available .*: no_wake, pressure$"):
+    with pytest.raises(ConfigError, match=r"full_wake is not available .*: no_wake, pressure$"):
         validate(load("env=viscous", "obs=full_wake"))
-    with pytest.raises(ConfigError, match="agent=lqg is not available for env=viscous.*p025"):
+    with pytest.raises(ConfigError, match=r"agent=lqg is not available for env=viscous.*p025"):
         validate(load("env=viscous", "agent=lqg"))
 
 

@@ -16,7 +16,7 @@ from one product [x_k, u_k] @ M — one code path for B = 1 and B = 1000.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -150,7 +150,7 @@ class WagnerEnv(gym.Env):
     instant whose lift the new observation carries).
     """
 
-    metadata = {"render_modes": []}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
 
     def __init__(
         self,
