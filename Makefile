@@ -7,7 +7,7 @@ RUNS    ?= runs
 FIGS    ?= figures
 
 .DEFAULT_GOAL := help
-.PHONY: help install test test-full lint format demo figures bench clean
+.PHONY: help install test test-full lint typecheck format demo figures bench clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk 'BEGIN{FS=":.*?## "}{printf "  %-10s %s\n", $$1, $$2}'
@@ -21,15 +21,18 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP) ## create .venv: torch==2.13.0 (CPU) first, then the project with [dev]
 
-test: $(STAMP) ## fast test tier (CI runs exactly this)
+test: lint typecheck ## lint, type check, then the fast test tier (CI runs exactly this)
 	$(BIN)/pytest -n 2 -q
 
 test-full: $(STAMP) ## every test, slow validation runs included
 	$(BIN)/pytest -n 2 -q -m "slow or not slow"
 
-lint: $(STAMP) ## ruff lint and format check
+lint: $(STAMP) ## ruff lint (incl. complexity and RUF rules) and format check
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+
+typecheck: $(STAMP) ## mypy on src/sweep and analysis
+	$(BIN)/mypy
 
 format: $(STAMP) ## ruff format and autofix
 	$(BIN)/ruff format .
