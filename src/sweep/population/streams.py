@@ -1,0 +1,46 @@
+"""Per-member random streams: a member's draws depend on its own seed only.
+
+For member seed s (reseeded with s + step on resume, as SB3's resume does):
+
+- ``env``: the disturbance generator, ``gymnasium.utils.seeding.np_random(s)``, exactly
+  the gymnasium env's ``reset(seed=s)`` stream (one disturbance sequence per episode);
+- ``action_space``: a ``Box(−1, 1)`` seeded with s, SB3's uniform warm-up actions;
+- ``noise``: exploration noise N(0, σ²) (SB3 draws it from the global ``np.random``);
+- ``replay``: replay indices, uniform over the filled buffer;
+- ``target``: target-policy noise ε ~ N(0, σ̃²) (SB3 draws it from torch's global RNG).
+
+The last three are independent children of ``SeedSequence([s, 7013])``. No draw is shared
+between members, so changing another member's seed changes nothing here.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+
+STREAM_KEY = 7013
+
+
+class MemberStreams:
+    def __init__(self, seed: int, action_dim: int = 1) -> None:
+        self.seed = int(seed)
+        self.env, _ = seeding.np_random(self.seed)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (action_dim,), np.float32)
+        self.action_space.seed(self.seed)
+        children = np.random.SeedSequence([self.seed, STREAM_KEY]).spawn(3)
+        self.noise, self.replay, self.target = (np.random.default_rng(c) for c in children)
+
+    def uniform_action(self) -> np.ndarray:
+        return self.action_space.sample()
+
+    def action_noise(self, std: float, shape: tuple[int, ...]) -> np.ndarray:
+        return self.noise.normal(0.0, std, size=shape)
+
+    def replay_indices(self, size: int, n: int) -> np.ndarray:
+        return self.replay.integers(0, max(size, 1), size=n)
+
+    def target_noise(self, std: float, shape: tuple[int, ...]) -> np.ndarray:
+        return (self.target.standard_normal(shape, dtype=np.float32) * np.float32(std)).astype(
+            np.float32
+        )
