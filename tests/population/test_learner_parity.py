@@ -72,9 +72,7 @@ def batch_of(model, inds):
 
 def sb3_step(model, inds, noise_seed):
     """One ``TD3.train`` step with the given indices; returns the target-noise draw used."""
-    model.replay_buffer.sample = lambda batch_size, env=None: model.replay_buffer._get_samples(
-        inds
-    )
+    model.replay_buffer.sample = lambda batch_size, env=None: model.replay_buffer._get_samples(inds)
     torch.manual_seed(noise_seed)
     noise = torch.empty(len(inds), 1).normal_(0, SETTINGS.target_policy_noise)
     torch.manual_seed(noise_seed)  # train() draws the same numbers with normal_

@@ -90,8 +90,14 @@ def sb3_schedule(lengths):
     model.train = recording_train
     stop = Stop()
     model.learn(TOTAL, callback=stop)
-    episodes = [(int(r), int(ln)) for r, ln in zip(np.cumsum(model.env.envs[0].get_episode_lengths()),
-                                                   model.env.envs[0].get_episode_lengths(), strict=True)]
+    episodes = [
+        (int(r), int(ln))
+        for r, ln in zip(
+            np.cumsum(model.env.envs[0].get_episode_lengths()),
+            model.env.envs[0].get_episode_lengths(),
+            strict=True,
+        )
+    ]
     actor_steps = int(model.actor.optimizer.state_dict()["state"][0]["step"])
     return calls, stop.checkpoints, episodes, model._n_updates, actor_steps
 

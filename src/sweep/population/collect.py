@@ -43,6 +43,8 @@ class Rollout:
 
     def arrays(self, count: int | None = None) -> dict[str, np.ndarray]:
         n = len(self.rows["obs"]) if count is None else count
+        if n == 0:
+            return {k: np.zeros((0, 1), dtype=np.float32) for k in self.rows}
         return {k: np.asarray(v[:n], dtype=np.float32).reshape(n, -1) for k, v in self.rows.items()}
 
 
@@ -113,8 +115,16 @@ class WagnerMembers:
                 push(stack, obs.astype(np.float32))
                 truncated = core.k >= core.params.n_steps
                 for i in np.flatnonzero(alive):
-                    self._record(out[int(sel[i])], schedules[sel[i]], old[i], stack[i],
-                                 a[i], float(reward[i]), bool(violation[i]), truncated)
+                    self._record(
+                        out[int(sel[i])],
+                        schedules[sel[i]],
+                        old[i],
+                        stack[i].copy(),
+                        a[i],
+                        float(reward[i]),
+                        bool(violation[i]),
+                        truncated,
+                    )
                     alive[i] = out[int(sel[i])].episode_end is None and not out[int(sel[i])].stopped
         return [out[int(m)] for m in members]
 

@@ -176,7 +176,10 @@ class PopulationTD3:
         tau = torch.as_tensor(np.where(mask, self.s.tau, 0.0), dtype=torch.float32)
         tau = tau.to(self.device, non_blocking=True)
         with torch.no_grad():
-            for src, dst, reps in ((self.critic, self.critic_target, 2), (self.actor, self.actor_target, 1)):
+            for src, dst, reps in (
+                (self.critic, self.critic_target, 2),
+                (self.actor, self.actor_target, 1),
+            ):
                 t = tau.repeat(reps)
                 for (w, b), (wt, bt) in zip(src, dst, strict=True):
                     for p, pt in ((w, wt), (b, bt)):

@@ -84,9 +84,7 @@ def _sb3_moments(learner: PopulationTD3, opt, p: int, critic: bool):
     return steps, out
 
 
-def save_member(
-    model, learner: PopulationTD3, p: int, path, num_timesteps: int, seed: int
-) -> None:
+def save_member(model, learner: PopulationTD3, p: int, path, num_timesteps: int, seed: int) -> None:
     """Write member p into the SB3 TD3 ``model`` (same spaces and settings) and save it."""
     model.policy.load_state_dict(member_policy_state(learner, p))
     for name, critic in (("actor", False), ("critic", True)):

@@ -105,7 +105,10 @@ class PopulationTrainer:
 
     def _snapshot(self, m: int, ro: Rollout, k: int) -> Callable[[], dict]:
         def rows() -> dict:
-            old, new = self.buffer.member_rows(m), ro.arrays(k)
+            old = self.buffer.member_rows(m)
+            if k == 0:
+                return old
+            new = ro.arrays(k)
             both = {f: np.concatenate([old[f], new[f]]) for f in old}
             return {f: v[-self.buffer.capacity :] for f, v in both.items()}
 

@@ -1,0 +1,126 @@
+"""Acceptance 3 and the run-folder contract of ``run_population``.
+
+Smoke-scale Wagner cells (pressure, memory 2; small networks to keep the test short):
+the same call twice gives identical rows; changing the other member's seed (same P)
+leaves a member's rows bit-identical; each member's folder is a standard run folder whose
+checkpoints ``TD3.load`` opens; a killed population resumes and a finished one is skipped.
+"""
+
+import csv
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from sweep.config import cell_dir, register
+from sweep.launch import CONF_DIR
+from sweep.population import trainer as trainer_mod
+from sweep.population.engine import EngineConf, run_population
+
+register()
+ENGINE = EngineConf(threads=1)
+FAST = ("agent.td3.net_arch=[32,32]", "agent.td3.batch_size=32", "progress=off")
+
+
+def cfg(seed, *extra):
+    overrides = ["scale=smoke", "obs=pressure", "memory=2", f"seed={seed}", *FAST, *extra]
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        return OmegaConf.to_object(compose("config", overrides=overrides))
+
+
+def train(root, seeds):
+    cfgs = [cfg(s) for s in seeds]
+    dirs = [root / cell_dir(c) for c in cfgs]
+    statuses = run_population(cfgs, dirs, ENGINE)
+    return dirs, statuses
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return [{k: v for k, v in r.items() if k != "wall_time"} for r in csv.DictReader(f)]
+
+
+@pytest.fixture(scope="module")
+def three_runs(tmp_path_factory):
+    a = train(tmp_path_factory.mktemp("a"), [0, 1])
+    b = train(tmp_path_factory.mktemp("b"), [0, 1])
+    c = train(tmp_path_factory.mktemp("c"), [0, 7])
+    return a, b, c
+
+
+def test_same_call_same_rows_and_members_independent(three_runs):
+    (da, _), (db, _), (dc, _) = three_runs
+    for name in ("evaluations.csv", "train_episodes.csv"):
+        for x, y in zip(da, db, strict=True):
+            assert rows(x / name) == rows(y / name), f"{name} differs between identical calls"
+        # seed 0 beside seed 1 and beside seed 7: the same rows, bit for bit
+        assert rows(da[0] / name) == rows(dc[0] / name)
+        assert rows(da[1] / name) != rows(dc[1] / name)  # the other member did change
+
+
+def test_member_folders_keep_the_run_folder_contract(three_runs):
+    from stable_baselines3 import TD3
+
+    (dirs, statuses), _, _ = three_runs
+    for d, st in zip(dirs, statuses, strict=True):
+        assert st["state"] == "done" and st["steps"] == 800 and st["engine"]["name"] == "population"
+        for f in ("config.yaml", "command.txt", "status.json", "model.zip"):
+            assert (d / f).exists(), f
+        ev = rows(d / "evaluations.csv")
+        assert sorted({int(r["step"]) for r in ev}) == [400, 800]
+        assert len(ev) == 2 * 10 * len({r["eval_disturbance"] for r in ev})
+        tr = rows(d / "train_episodes.csv")
+        steps = [int(r["step"]) for r in tr]
+        assert steps == sorted(steps) and [int(r["episode"]) for r in tr] == list(
+            range(1, len(tr) + 1)
+        )
+        assert steps[-1] <= 800 and sum(int(r["length"]) for r in tr) <= 800
+        model = TD3.load(d / "checkpoints" / "model_800.zip", device="cpu")
+        assert model.num_timesteps == 800 and model._n_updates > 0
+        # The zip's policy is the one the evaluation rows were computed with.
+        from sweep.controllers import PolicyController
+        from sweep.training.callbacks import Clock
+        from sweep.training.final import load_run_config
+        from sweep.training.run import checkpoint_rows
+        from sweep.training.rundir import RunDir
+
+        c = load_run_config(RunDir(d))
+        again = checkpoint_rows(c, PolicyController(model), 800, Clock())
+        got = [r for r in ev if r["step"] == "800"]
+        assert [float(r["return"]) for r in again] == [float(r["return"]) for r in got]
+
+
+def test_killed_population_resumes_and_finished_is_skipped(tmp_path, monkeypatch):
+    real = trainer_mod.PopulationTrainer.iterate
+    calls = {"n": 0}
+
+    def dying(self):
+        calls["n"] += 1
+        if min(s.num_timesteps for s in self.schedules) > 500:
+            raise KeyboardInterrupt("killed")
+        real(self)
+
+    monkeypatch.setattr(trainer_mod.PopulationTrainer, "iterate", dying)
+    with pytest.raises(KeyboardInterrupt):
+        train(tmp_path, [3, 4])
+    cfgs = [cfg(s) for s in (3, 4)]
+    dirs = [tmp_path / cell_dir(c) for c in cfgs]
+    for d in dirs:
+        st = OmegaConf.load(d / "status.json")
+        assert st["state"] == "interrupted"
+        assert {int(r["step"]) for r in rows(d / "evaluations.csv")} == {400}
+    monkeypatch.setattr(trainer_mod.PopulationTrainer, "iterate", real)
+    _, statuses = train(tmp_path, [3, 4])
+    for d, st in zip(dirs, statuses, strict=True):
+        assert st["state"] == "done" and st["launches"] == 2 and st["steps"] == 800
+        ev = rows(d / "evaluations.csv")
+        assert sorted({int(r["step"]) for r in ev}) == [400, 800]
+        tr = rows(d / "train_episodes.csv")
+        assert [int(r["episode"]) for r in tr] == list(range(1, len(tr) + 1))
+        steps = [int(r["step"]) for r in tr]
+        assert steps == sorted(steps) and len(set(steps)) == len(steps)
+    before = [(d / "status.json").read_text() for d in dirs]
+    run_population(cfgs, dirs, ENGINE)
+    assert [(d / "status.json").read_text() for d in dirs] == before  # skipped
+    assert np.all([(d / "model.zip").exists() for d in dirs])
