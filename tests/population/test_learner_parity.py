@@ -6,8 +6,9 @@ within 1e-5 relative, ‖θ − θ_SB3‖ / ‖θ_SB3‖. Relative is measured o
 element: batched matmuls sum in another order, and where a gradient is of the order of
 Adam's ε = 1e-8 (dead ReLU units) the first Adam step lr·g/(|g| + ε) turns a rounding-level
 gradient difference into up to a few percent of lr on that element. So each element is
-also held to 0.1 lr, which any error in the update rule would exceed. A second member that trains only at the second step checks that members are
-independent and that Adam's step count is per member.
+also held to 0.1 lr, which any error in the update rule would exceed. A second member
+that trains only at the second step checks that members are independent and that Adam's
+step count is per member.
 """
 
 import numpy as np

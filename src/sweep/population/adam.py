@@ -81,7 +81,10 @@ class StackedAdam:
         """(step, exp_avg rows, exp_avg_sq rows) of one member for every parameter."""
         rows = torch.as_tensor(np.flatnonzero(self.members == member), device=self.device)
         t = int(self.steps[member])
-        return [(t, m[rows].cpu(), v[rows].cpu()) for m, v in zip(self.exp_avg, self.exp_avg_sq)]
+        return [
+            (t, m[rows].cpu(), v[rows].cpu())
+            for m, v in zip(self.exp_avg, self.exp_avg_sq, strict=True)
+        ]
 
     def set_member_state(
         self, member: int, step: int, moments: Sequence[tuple[torch.Tensor, torch.Tensor]]
