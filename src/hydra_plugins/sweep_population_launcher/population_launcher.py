@@ -1,0 +1,162 @@
+"""Hydra launcher of the population engine: receives the whole sweep, trains populations.
+
+Selected by ``engine=population`` (``conf/engine/population.yaml`` overrides
+``hydra/launcher``). Every job's config is composed as Hydra's basic launcher composes
+it, and its run folder is the job's ``hydra.sweep.dir/hydra.sweep.subdir``; TD3 jobs are
+grouped by ``sweep.population.engine.compatibility_key`` into populations of at most
+``max_population`` members (``run_population``), and every other job (baselines, the
+viscous env) runs as a single run (``run_cell``). Populations run one after another in
+this process, or side by side in ``processes`` worker processes.
+"""
+
+import copy
+import logging
+import shlex
+import sys
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+
+from hydra.core.config_store import ConfigStore
+from hydra.core.hydra_config import HydraConfig
+from hydra.core.utils import JobReturn, JobStatus, configure_log, setup_globals
+from hydra.plugins.launcher import Launcher
+from omegaconf import DictConfig, OmegaConf, open_dict, read_write
+
+log = logging.getLogger("sweep.population")
+
+
+@dataclass
+class PopulationLauncherConf:
+    _target_: str = "hydra_plugins.sweep_population_launcher.population_launcher.PopulationLauncher"
+    device: str = "auto"
+    precision: str = "fp32"
+    max_population: int = 30
+    threads: int = 0
+    processes: int = 1
+
+
+ConfigStore.instance().store(
+    group="hydra/launcher", name="sweep_population", node=PopulationLauncherConf, provider="sweep"
+)
+
+
+def _train_group(cfgs, dirs, engine, command) -> list[dict]:
+    from sweep.population.engine import run_population
+
+    return run_population(cfgs, dirs, engine, command)
+
+
+def _single(cfg, out_dir, command) -> dict:
+    from sweep.training.run import run_cell
+
+    return run_cell(cfg, out_dir, command)
+
+
+class PopulationLauncher(Launcher):
+    def __init__(
+        self,
+        device: str = "auto",
+        precision: str = "fp32",
+        max_population: int = 30,
+        threads: int = 0,
+        processes: int = 1,
+    ) -> None:
+        from sweep.population.engine import EngineConf
+
+        self.engine = EngineConf(
+            device=device, precision=precision, max_population=max_population, threads=threads
+        )
+        self.processes = max(1, int(processes))
+        self.config = None
+        self.hydra_context = None
+
+    def setup(self, *, hydra_context, task_function, config: DictConfig) -> None:
+        self.config, self.hydra_context = config, hydra_context
+
+    def _jobs(self, job_overrides, initial_job_idx):
+
+        jobs = []
+        for i, overrides in enumerate(job_overrides):
+            idx = initial_job_idx + i
+            sweep_config = self.hydra_context.config_loader.load_sweep_config(
+                self.config, list(overrides)
+            )
+            with open_dict(sweep_config):
+                sweep_config.hydra.job.id = idx
+                sweep_config.hydra.job.num = idx
+            HydraConfig.instance().set_config(sweep_config)
+            out = Path(str(OmegaConf.select(sweep_config, "hydra.sweep.dir"))) / str(
+                OmegaConf.select(sweep_config, "hydra.sweep.subdir")
+            )
+            task = copy.deepcopy(sweep_config)  # what Hydra's run_job gives the task function
+            with read_write(task), open_dict(task):
+                del task["hydra"]
+            jobs.append((idx, list(overrides), sweep_config, OmegaConf.to_object(task), out))
+        return jobs
+
+    def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
+        from sweep.population.engine import compatibility_key
+
+        setup_globals()
+        configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
+        Path(str(self.config.hydra.sweep.dir)).mkdir(parents=True, exist_ok=True)
+        jobs = self._jobs(job_overrides, initial_job_idx)
+        command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+        groups: dict[tuple, list] = {}
+        singles = []
+        for job in jobs:
+            cfg = job[3]
+            if cfg.agent.name == "td3" and cfg.env.name == "wagner":
+                groups.setdefault(compatibility_key(cfg), []).append(job)
+            else:
+                singles.append(job)
+        size = max(1, self.engine.max_population)
+        chunks = [g[i : i + size] for g in groups.values() for i in range(0, len(g), size)]
+        log.info(
+            "%d jobs: %d populations (at most %d members) and %d single runs",
+            len(jobs),
+            len(chunks),
+            size,
+            len(singles),
+        )
+        results: dict[int, object] = {}
+        tasks = [
+            (_train_group, ([j[3] for j in c], [j[4] for j in c], self.engine, command), c)
+            for c in chunks
+        ] + [(_single, (j[3], j[4], command), [j]) for j in singles]
+        if self.processes == 1:
+            for fn, args, members in tasks:
+                self._collect(results, members, fn, args)
+        else:
+            with ProcessPoolExecutor(self.processes, mp_context=get_context("spawn")) as pool:
+                futures = [(pool.submit(fn, *args), members) for fn, args, members in tasks]
+                for fut, members in futures:
+                    self._collect(results, members, None, None, fut)
+        returns = []
+        for idx, overrides, sweep_config, _, out in jobs:
+            ret = JobReturn(overrides=overrides, cfg=sweep_config, hydra_cfg=sweep_config)
+            ret.working_dir = str(out)
+            ret.task_name = sweep_config.hydra.job.name
+            value = results[idx]
+            if isinstance(value, BaseException):
+                ret.status, ret._return_value = JobStatus.FAILED, value
+            else:
+                ret.status, ret._return_value = JobStatus.COMPLETED, value
+            returns.append(ret)
+        return returns
+
+    @staticmethod
+    def _collect(results, members, fn, args, future=None) -> None:
+        try:
+            out = future.result() if future is not None else fn(*args)
+        except Exception as exc:  # one failed population does not stop the others
+            log.error("%s failed: %s", [str(m[4]) for m in members], exc)
+            for m in members:
+                results[m[0]] = exc
+            return
+        outs = out if isinstance(out, list) else [out]
+        for m, st in zip(members, outs, strict=True):
+            results[m[0]] = st.get("steps")

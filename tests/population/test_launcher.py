@@ -1,0 +1,48 @@
+"""Acceptance 6: the sweep through the population launcher.
+
+``experiment=wagner_curves scale=smoke engine=population -m seed=0-1`` makes the 24 run
+folders of the figure's cells in at most ⌈24 / P⌉ processes (each population in one), and
+``analysis`` reads them as it reads SB3 runs. Small networks keep the test short.
+"""
+
+import json
+import math
+
+import pytest
+
+from tests.conftest import launch
+
+P = 12
+
+
+@pytest.mark.slow
+def test_wagner_curves_smoke_sweep_in_populations(runs):
+    res = launch(
+        "experiment=wagner_curves",
+        "scale=smoke",
+        "+engine=population",  # `engine=population` once conf/config.yaml lists the group
+        "-m",
+        "seed=0-1",
+        f"runs_dir={runs}",
+        f"hydra.launcher.max_population={P}",
+        "hydra.launcher.threads=1",
+        "agent.td3.net_arch=[32,32]",
+        "agent.td3.batch_size=32",
+        "progress=off",
+        timeout=1800,
+    )
+    assert res.returncode == 0, res.stderr[-3000:]
+    statuses = sorted((runs / "wagner_curves").glob("*/seed_*/status.json"))
+    assert len(statuses) == 24
+    st = [json.loads(p.read_text()) for p in statuses]
+    assert all(s["state"] == "done" and s["steps"] == 800 for s in st)
+    assert all(s["engine"]["name"] == "population" for s in st)
+    assert len({s["pid"] for s in st}) <= math.ceil(24 / P)
+
+    from analysis.load import find_runs, load_evaluations
+
+    found = find_runs(runs)
+    assert len(found) == 24
+    ev = load_evaluations(found)
+    assert set(ev["step"]) == {400, 800}
+    assert ev.groupby(["obs", "memory", "disturbance"]).ngroups == 12
