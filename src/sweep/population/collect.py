@@ -41,11 +41,13 @@ class Rollout:
     stopped: bool = False  # the member reached its budget
     checkpoints: list[tuple[int, int]] = field(default_factory=list)  # (step, rows before)
 
-    def arrays(self, count: int | None = None) -> dict[str, np.ndarray]:
+    def arrays(self, count: int | None = None, dtype=np.float32) -> dict[str, np.ndarray]:
+        """The first ``count`` transitions (default all) as (n, width) arrays; actions and
+        rewards are kept in float64 (what the env got) until the buffer stores float32."""
         n = len(self.rows["obs"]) if count is None else count
         if n == 0:
-            return {k: np.zeros((0, 1), dtype=np.float32) for k in self.rows}
-        return {k: np.asarray(v[:n], dtype=np.float32).reshape(n, -1) for k, v in self.rows.items()}
+            return {k: np.zeros((0, 1), dtype=dtype) for k in self.rows}
+        return {k: np.asarray(v[:n], dtype=dtype).reshape(n, -1) for k, v in self.rows.items()}
 
 
 _FIELDS = ("obs", "action", "reward", "next_obs", "not_done")
