@@ -82,6 +82,71 @@ def population_worker(p: int, precision: str, threads: int, seconds: float, seed
     print(json.dumps(out))
 
 
+def interleaved(sizes, precisions, repeats: int) -> None:
+    """Per-update cost in one single-thread process, SB3 ``TD3.train`` and the population
+    taking turns (so load drift hits both alike): ms per member update and the ratio."""
+    import numpy as np
+    import torch
+    from stable_baselines3 import TD3
+    from stable_baselines3.common.logger import Logger
+
+    from sweep.envs import make_env
+    from sweep.population.buffer import PopulationReplayBuffer
+    from sweep.population.learner import PopulationTD3, TD3Settings
+
+    torch.set_num_threads(1)
+    env = make_env("wagner", memory=2, obs="pressure", disturbance="smooth")
+    model = TD3(
+        "MlpPolicy",
+        env,
+        buffer_size=2000,
+        batch_size=256,
+        gamma=0.98,
+        target_policy_noise=0.1,
+        policy_kwargs={"net_arch": [400, 300]},
+        seed=0,
+        device="cpu",
+    )
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    rng = np.random.default_rng(0)
+    d = env.observation_space.shape[0]
+    for _ in range(1000):
+        model.replay_buffer.add(
+            rng.normal(size=(1, d)),
+            rng.normal(size=(1, d)),
+            rng.uniform(-1, 1, (1, 1)),
+            rng.normal(size=1),
+            np.array([False]),
+            [{}],
+        )
+    print("\ninterleaved, one process, 1 thread: ms per member update (SB3 / population)")
+    for prec in precisions:
+        for p in sizes:
+            learner = PopulationTD3(p, d, 1, TD3Settings(), precision=prec)
+            buf = PopulationReplayBuffer(p, 1000, d, 1)
+            for m in range(p):
+                buf.add(m, {k: rng.normal(size=(1000, t.shape[-1])) for k, t in buf.data.items()})
+            train, noise = np.ones(p, dtype=bool), torch.zeros(p, 256, 1)
+            learner.update(buf.sample(rng.integers(0, 1000, (p, 256))), noise, train)
+            ratios = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                model.train(gradient_steps=5, batch_size=256)
+                t_sb3 = (time.perf_counter() - t0) / 5
+                n = max(1, 10 // p)
+                t0 = time.perf_counter()
+                for _ in range(n):
+                    learner.update(buf.sample(rng.integers(0, 1000, (p, 256))), noise, train)
+                t_pop = (time.perf_counter() - t0) / (n * p)
+                ratios.append(t_sb3 / t_pop)
+                print(
+                    f"  P={p:3d} {prec}: SB3 {t_sb3 * 1e3:6.1f}  population {t_pop * 1e3:6.1f}"
+                    f"  ratio {ratios[-1]:.2f}",
+                    flush=True,
+                )
+            print(f"  P={p:3d} {prec}: median ratio {statistics.median(ratios):.2f}")
+
+
 def spawn_population(p, precision, threads, seconds, seed) -> subprocess.Popen:
     env = {**os.environ, "OMP_NUM_THREADS": str(threads)} if threads > 0 else {**os.environ}
     args = [sys.executable, __file__, "--worker", str(p), precision, str(threads)]
@@ -113,11 +178,15 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=5.0)
     ap.add_argument("--sb3-steps", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--interleaved", action="store_true", help="only the per-update ratio")
     ap.add_argument("--worker", nargs=5, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
         p, prec, th, sec, seed = args.worker
         population_worker(int(p), prec, int(th), float(sec), int(seed))
+        return
+    if args.interleaved:
+        interleaved(args.sizes, args.precisions, max(3, args.repeats))
         return
     cores = os.cpu_count() or 1
     results: dict[str, list[float]] = {}

@@ -159,8 +159,9 @@ def run_population(
             r.final_evaluations()
         else:
             todo.append(i)
-    if todo:
-        _train(cfgs, runs, todo, template, device, eng)
+    size = max(1, eng.max_population)
+    for i in range(0, len(todo), size):  # at most max_population members at a time
+        _train(cfgs, runs, todo[i : i + size], template, device, eng)
     return [r.run.status() for r in runs]
 
 
