@@ -66,6 +66,7 @@ class PopulationTrainer:
         self.P = learner.P
         self.timing = Timing()
         self._obs_t = torch.zeros(self.P, 1, envs.obs_dim, device=learner.device)
+        self._blocks: dict[int, list] = {}  # per member: replay indices, noise, next row
 
     # -- collection --------------------------------------------------------------------
     def policy(self, obs: np.ndarray) -> np.ndarray:
@@ -122,8 +123,7 @@ class PopulationTrainer:
         idx = np.zeros((self.P, n), dtype=np.int64)
         noise = np.zeros((self.P, n, a_dim), dtype=np.float32)
         for m in np.flatnonzero(train):
-            idx[m] = self.streams[m].replay_indices(int(self.buffer.size[m]), n)
-            noise[m] = self.streams[m].target_noise(s.target_policy_noise, (n, a_dim))
+            idx[m], noise[m] = self._draw(m, n, a_dim)
         eps = torch.from_numpy(noise).to(self.learner.device, non_blocking=True)
         self.learner.update(self.buffer.sample(idx), eps, train)
         for m in np.flatnonzero(train):
@@ -131,6 +131,25 @@ class PopulationTrainer:
         self.timing.update_s += time.perf_counter() - t0
         self.timing.updates += int(train.sum())
         self.timing.iterations += 1
+
+    def _draw(self, m: int, n: int, a_dim: int) -> tuple[np.ndarray, np.ndarray]:
+        """Member m's replay indices and target noise for its next update.
+
+        Drawn for the member's whole block of owed updates at once: the buffer does not
+        change within a block (it grows only when a rollout ends, and a rollout starts
+        only once the block is done), so this is the same distribution as drawing per
+        update, with one generator call per block instead of one per update.
+        """
+        block = self._blocks.get(m)
+        if block is None or block[2] >= len(block[0]):
+            k = self.schedules[m].owed
+            st = self.streams[m]
+            idx = st.replay_indices(int(self.buffer.size[m]), k * n).reshape(k, n)
+            eps = st.target_noise(self.learner.s.target_policy_noise, (k, n, a_dim))
+            block = self._blocks[m] = [idx, eps, 0]
+        i = block[2]
+        block[2] += 1
+        return block[0][i], block[1][i]
 
     # -- the loop ------------------------------------------------------------------------
     def done(self) -> bool:
