@@ -46,3 +46,32 @@ def test_wagner_curves_smoke_sweep_in_populations(runs):
     ev = load_evaluations(found)
     assert set(ev["step"]) == {400, 800}
     assert ev.groupby(["obs", "memory", "disturbance"]).ngroups == 12
+
+
+@pytest.mark.slow
+def test_one_submitit_job_per_population(runs):
+    """``launcher=slurm_local``: the SLURM code path of submitit, run on this machine."""
+    res = launch(
+        "experiment=wagner_curves",
+        "scale=smoke",
+        "launcher=slurm_local",
+        "+engine=population",
+        "hydra.launcher.submitit=local",
+        "-m",
+        "seed=0",
+        "obs=no_wake",
+        "memory=1",
+        f"runs_dir={runs}",
+        "hydra.launcher.max_population=2",
+        "hydra.launcher.threads=1",
+        "agent.td3.net_arch=[32,32]",
+        "agent.td3.batch_size=32",
+        "progress=off",
+        timeout=1800,
+    )
+    assert res.returncode == 0, res.stderr[-3000:]
+    statuses = sorted((runs / "wagner_curves").glob("*/seed_*/status.json"))
+    st = [json.loads(p.read_text()) for p in statuses]
+    assert len(st) == 2 and all(s["state"] == "done" for s in st)
+    assert len({s["pid"] for s in st}) == 1  # one population, one submitit job
+    assert list((runs / "wagner_curves" / ".submitit").iterdir())

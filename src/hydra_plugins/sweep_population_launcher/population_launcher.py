@@ -18,6 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from multiprocessing import get_context
 from pathlib import Path
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
@@ -36,6 +37,23 @@ class PopulationLauncherConf:
     max_population: int = 30
     threads: int = 0
     processes: int = 1
+    # One submitit job per population (and per single run): None | local | slurm. The
+    # fields below take the `launcher` group's values (conf/launcher/slurm*.yaml).
+    submitit: str | None = None
+    submitit_folder: str | None = None
+    timeout_min: int = 60
+    cpus_per_task: int | None = None
+    gpus_per_node: int | None = None
+    mem_gb: int | None = None
+    tasks_per_node: int = 1
+    nodes: int = 1
+    partition: str | None = None
+    array_parallelism: int = 256
+    max_num_timeout: int = 0
+    # The joblib launcher's keys (launcher=joblib): n_jobs > 0 sets ``processes``.
+    n_jobs: int | None = None
+    backend: str | None = None
+    prefer: str | None = None
 
 
 ConfigStore.instance().store(
@@ -63,13 +81,22 @@ class PopulationLauncher(Launcher):
         max_population: int = 30,
         threads: int = 0,
         processes: int = 1,
+        submitit: str | None = None,
+        n_jobs: int | None = None,
+        **queue: Any,
     ) -> None:
         from sweep.population.engine import EngineConf
 
         self.engine = EngineConf(
             device=device, precision=precision, max_population=max_population, threads=threads
         )
+        if n_jobs is not None and n_jobs > 0:
+            processes = n_jobs
         self.processes = max(1, int(processes))
+        if submitit not in (None, "local", "slurm"):
+            raise ValueError(f"hydra.launcher.submitit must be local or slurm, got {submitit!r}")
+        self.submitit = submitit
+        self.queue = queue
         self.config = None
         self.hydra_context = None
 
@@ -127,7 +154,13 @@ class PopulationLauncher(Launcher):
             (_train_group, ([j[3] for j in c], [j[4] for j in c], self.engine, command), c)
             for c in chunks
         ] + [(_single, (j[3], j[4], command), [j]) for j in singles]
-        if self.processes == 1:
+        if self.submitit is not None:
+            executor = self._executor()
+            with executor.batch():
+                submitted = [(executor.submit(fn, *args), members) for fn, args, members in tasks]
+            for job, members in submitted:
+                self._collect(results, members, None, None, job)
+        elif self.processes == 1:
             for fn, args, members in tasks:
                 self._collect(results, members, fn, args)
         else:
@@ -147,6 +180,37 @@ class PopulationLauncher(Launcher):
                 ret.status, ret._return_value = JobStatus.COMPLETED, value
             returns.append(ret)
         return returns
+
+    def _executor(self):
+        """A submitit executor: one job per population, the queue settings of ``launcher``."""
+        import submitit
+
+        q = self.queue
+        folder = q.get("submitit_folder") or str(
+            Path(str(self.config.hydra.sweep.dir)) / ".submitit/%j"
+        )
+        init = {"folder": folder}
+        if self.submitit == "slurm":
+            init["slurm_max_num_timeout"] = q.get("max_num_timeout", 0)
+        executor = submitit.AutoExecutor(cluster=self.submitit, **init)
+        params = {
+            k: q[k]
+            for k in (
+                "timeout_min",
+                "cpus_per_task",
+                "gpus_per_node",
+                "mem_gb",
+                "nodes",
+                "tasks_per_node",
+            )
+            if q.get(k) is not None
+        }
+        if self.submitit == "slurm":
+            if q.get("partition") is not None:
+                params["slurm_partition"] = q["partition"]
+            params["slurm_array_parallelism"] = q.get("array_parallelism", 256)
+        executor.update_parameters(**params)
+        return executor
 
     @staticmethod
     def _collect(results, members, fn, args, future=None) -> None:
