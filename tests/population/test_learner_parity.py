@@ -185,3 +185,38 @@ def test_bf16_step_follows_fp32(models):
         d32, d16 = out["fp32"][k], out["bf16"][k]
         cos = torch.nn.functional.cosine_similarity(d32.flatten(), d16.flatten(), dim=0)
         assert cos > 0.9, f"{k}: bf16 update direction off (cos {cos:.3f})"
+
+
+def test_member_checkpoint_round_trip(models, tmp_path):
+    """A member saved as an SB3 zip (weights, both Adams, counts) restores exactly, and
+    SB3 reads the same networks and optimizer step counts."""
+    from stable_baselines3 import TD3
+
+    from sweep.population.sb3_models import restore_member, save_member
+
+    a, b = models
+    d = a.observation_space.shape[0]
+    learner = PopulationTD3(2, d, 1, SETTINGS)
+    load_member(learner, 0, a.policy.state_dict())
+    load_member(learner, 1, b.policy.state_dict())
+    rng = np.random.default_rng(2)
+    for mask in ([1, 1], [1, 0], [1, 1]):
+        idx = [rng.integers(0, 500, 64) for _ in range(2)]
+        batch = stack([batch_of(a, idx[0]), batch_of(b, idx[1])])
+        learner.update(batch, torch.randn(2, 64, 1) * 0.1, mask)
+    path = tmp_path / "member1.zip"
+    save_member(a, learner, 1, path, num_timesteps=1234, seed=1)
+    fresh = PopulationTD3(2, d, 1, SETTINGS)
+    data = restore_member(fresh, 0, path)
+    assert data["num_timesteps"] == 1234 and fresh.n_updates[0] == learner.n_updates[1] == 2
+    ours, back = member_policy_state(learner, 1), member_policy_state(fresh, 0)
+    assert all(torch.equal(ours[k], back[k]) for k in ours)
+    for src, dst in ((learner.actor_opt, fresh.actor_opt), (learner.critic_opt, fresh.critic_opt)):
+        assert src.steps[1] == dst.steps[0]
+        for (_, m1, v1), (_, m0, v0) in zip(src.member_state(1), dst.member_state(0), strict=True):
+            assert torch.equal(m1, m0) and torch.equal(v1, v0)
+    model = TD3.load(path, device="cpu")
+    assert model._n_updates == 2
+    assert torch.equal(model.policy.state_dict()["actor.mu.2.weight"], ours["actor.mu.2.weight"])
+    assert int(model.critic.optimizer.state_dict()["state"][0]["step"]) == 2
+    assert int(model.actor.optimizer.state_dict()["state"][0]["step"]) == 1
