@@ -24,7 +24,7 @@ import numpy as np
 
 from sweep.envs.memory import push
 from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP
-from sweep.population.schedule import MemberSchedule
+from sweep.population.schedule import MemberSchedule, step_flags
 from sweep.population.streams import MemberStreams
 from sweep.rollouts import split_spec
 
@@ -34,7 +34,7 @@ class Rollout:
     """One member's rollout: its transitions and what happened at which step."""
 
     member: int
-    rows: dict[str, list] = field(default_factory=lambda: {k: [] for k in _FIELDS})
+    rows: dict[str, np.ndarray] = field(default_factory=dict)  # (n stored, width) each
     length: int = 0
     ret: float = 0.0
     episode_end: int | None = None  # env step at which the episode ended (Monitor row)
@@ -44,13 +44,7 @@ class Rollout:
     def arrays(self, count: int | None = None, dtype=np.float32) -> dict[str, np.ndarray]:
         """The first ``count`` transitions (default all) as (n, width) arrays; actions and
         rewards are kept in float64 (what the env got) until the buffer stores float32."""
-        n = len(self.rows["obs"]) if count is None else count
-        if n == 0:
-            return {k: np.zeros((0, 1), dtype=dtype) for k in self.rows}
-        return {k: np.asarray(v[:n], dtype=dtype).reshape(n, -1) for k, v in self.rows.items()}
-
-
-_FIELDS = ("obs", "action", "reward", "next_obs", "not_done")
+        return {k: np.asarray(v[:count], dtype=dtype) for k, v in self.rows.items()}
 
 
 class WagnerMembers:
@@ -81,67 +75,114 @@ class WagnerMembers:
         members: Sequence[int],
         streams: Sequence[MemberStreams],
         schedules: Sequence[MemberSchedule],
-        policy: Callable[[np.ndarray], np.ndarray],
+        policy: Callable[[np.ndarray], np.ndarray] | None,
         noise_std: float,
     ) -> list[Rollout]:
         """One rollout of each of ``members``; ``policy`` maps obs (P, d) → actions (P, 1)."""
-        want = set(int(m) for m in members)
-        runs = []
-        for core, ms in self.groups:
-            sel = np.array([m for m in ms if m in want], dtype=np.int64)
-            if len(sel):
-                h = np.stack([self.samplers[m].sample(streams[m].env) for m in sel])
-                stack = np.zeros((len(sel), self.obs_dim), dtype=np.float32)
-                push(stack, core.reset(h).astype(np.float32))
-                runs.append((core, sel, stack, np.ones(len(sel), dtype=bool)))
-        out = {int(m): Rollout(int(m)) for m in want}
+        want = {int(m) for m in members}
+        runs = [
+            _GroupRun(self, core, sel, streams, schedules, noise_std)
+            for core, ms in self.groups
+            if len(sel := np.array([m for m in ms if m in want], dtype=np.int64))
+        ]
         obs_all = np.zeros((self.P, self.obs_dim), dtype=np.float32)
-        while any(alive.any() for *_, alive in runs):
+        while any(r.alive.any() for r in runs):
             obs_all[:] = 0.0
             greedy = False
-            for _, sel, stack, alive in runs:
-                obs_all[sel] = stack
-                greedy |= any(not schedules[m].random_action() for m in sel[alive])
+            for r in runs:
+                obs_all[r.sel] = r.stack
+                greedy |= bool((r.alive & (r.t >= r.starts)).any())
             pi = policy(obs_all) if greedy else None
-            for core, sel, stack, alive in runs:
-                if not alive.any():
-                    continue
-                a = np.zeros(len(sel))
-                for i in np.flatnonzero(alive):
-                    m = sel[i]
-                    sch, st = schedules[m], streams[m]
-                    raw = st.uniform_action() if sch.random_action() else pi[m]
-                    a[i] = np.clip(raw + st.action_noise(noise_std, (1,)), -1.0, 1.0)[0]
-                old = stack.copy()
-                obs, _, reward, violation, _ = core.step(np.clip(a, -1.0, 1.0))
-                push(stack, obs.astype(np.float32))
-                truncated = core.k >= core.params.n_steps
-                for i in np.flatnonzero(alive):
-                    self._record(
-                        out[int(sel[i])],
-                        schedules[sel[i]],
-                        old[i],
-                        stack[i].copy(),
-                        a[i],
-                        float(reward[i]),
-                        bool(violation[i]),
-                        truncated,
-                    )
-                    alive[i] = out[int(sel[i])].episode_end is None and not out[int(sel[i])].stopped
+            for r in runs:
+                if r.alive.any():
+                    r.step(None if pi is None else pi[r.sel, 0])
+        out = {}
+        for r in runs:
+            out.update(r.finish())
         return [out[int(m)] for m in members]
 
-    @staticmethod
-    def _record(ro: Rollout, sch: MemberSchedule, obs, nxt, a, r, terminated, truncated):
-        ro.ret += r
-        ro.length += 1
-        checkpoint, stop = sch.env_step()
-        t = sch.num_timesteps
-        if terminated or truncated:
-            ro.episode_end = t  # SB3's Monitor row of this step, logged before any stop
-        if checkpoint:
-            ro.checkpoints.append((t, len(ro.rows["obs"])))
-        if stop:
-            ro.stopped = True  # SB3 stops before storing this step's transition
-            return
-        for k, v in zip(_FIELDS, (obs, [a], [r], nxt, [0.0 if terminated else 1.0]), strict=True):
-            ro.rows[k].append(v)
+
+class _GroupRun:
+    """The members of one batched core in one rollout, stepped together (vectorised).
+
+    Per member and step, as SB3: action = clip(raw + noise, −1, 1) with raw uniform while
+    t < learning_starts (t counted before the step) and the policy's otherwise; then t
+    grows by one; a checkpoint is due when t is a multiple of eval_every or t = total; at
+    t = total the member stops before its transition is stored. Exploration noise and
+    warm-up actions are drawn once per rollout (n_steps of each) from the member's streams.
+    """
+
+    def __init__(self, envs: WagnerMembers, core, sel, streams, schedules, noise_std) -> None:
+        streams, schedules = [streams[m] for m in sel], [schedules[m] for m in sel]
+        self.core, self.sel, self.schedules = core, sel, schedules
+        b, n, d = len(sel), core.params.n_steps, envs.obs_dim
+        h = np.stack([envs.samplers[m].sample(st.env) for m, st in zip(sel, streams, strict=True)])
+        self.stack = np.zeros((b, d), dtype=np.float32)
+        push(self.stack, core.reset(h).astype(np.float32))
+        self.alive = np.ones(b, dtype=bool)
+        self.t = np.array([s.num_timesteps for s in schedules], dtype=np.int64)
+        self.starts = np.array([s.learning_starts for s in schedules], dtype=np.int64)
+        self.every = np.array([s.eval_every for s in schedules], dtype=np.int64)
+        self.total = np.array([s.total for s in schedules], dtype=np.int64)
+        self.noise = np.stack([st.action_noise(noise_std, (n,)) for st in streams])
+        self.uniform = np.stack([st.uniform_actions(n) for st in streams])
+        self.rows = {
+            "obs": np.zeros((b, n, d), dtype=np.float32),
+            "action": np.zeros((b, n, 1)),
+            "reward": np.zeros((b, n, 1)),
+            "next_obs": np.zeros((b, n, d), dtype=np.float32),
+            "not_done": np.zeros((b, n, 1)),
+        }
+        self.stored = np.zeros(b, dtype=np.int64)
+        self.length = np.zeros(b, dtype=np.int64)
+        self.ret = np.zeros(b)
+        self.end = np.full(b, -1, dtype=np.int64)
+        self.stopped = np.zeros(b, dtype=bool)
+        self.checkpoints: list[list[tuple[int, int]]] = [[] for _ in range(b)]
+
+    def step(self, pi: np.ndarray | None) -> None:
+        k = self.core.k  # every member of the group started this rollout at k = 0
+        alive = self.alive
+        random = self.t < self.starts
+        raw = self.uniform[:, k] if pi is None else np.where(random, self.uniform[:, k], pi)
+        a = np.where(alive, np.clip(raw + self.noise[:, k], -1.0, 1.0), 0.0)
+        old = self.stack.copy()
+        obs, _, reward, violation, _ = self.core.step(a)
+        push(self.stack, obs.astype(np.float32))
+        truncated = self.core.k >= self.core.params.n_steps
+        terminated = violation
+        self.t += alive
+        self.length += alive
+        self.ret += np.where(alive, reward, 0.0)
+        checkpoint, stop = step_flags(self.t, self.every, self.total)
+        checkpoint, stop = alive & checkpoint, alive & stop
+        ended = alive & (terminated | truncated)
+        self.end[ended] = self.t[ended]
+        for i in np.flatnonzero(checkpoint):
+            self.checkpoints[i].append((int(self.t[i]), int(self.stored[i])))
+        keep = np.flatnonzero(alive & ~stop)
+        j = self.stored[keep]
+        self.rows["obs"][keep, j] = old[keep]
+        self.rows["action"][keep, j, 0] = a[keep]
+        self.rows["reward"][keep, j, 0] = reward[keep]
+        self.rows["next_obs"][keep, j] = self.stack[keep]
+        self.rows["not_done"][keep, j, 0] = np.where(terminated[keep], 0.0, 1.0)
+        self.stored[keep] += 1
+        self.stopped |= stop
+        self.alive &= ~(ended | stop)
+
+    def finish(self) -> dict[int, Rollout]:
+        out = {}
+        for i, m in enumerate(self.sel):
+            self.schedules[i].num_timesteps = int(self.t[i])
+            n = int(self.stored[i])
+            out[int(m)] = Rollout(
+                int(m),
+                rows={f: v[i, :n] for f, v in self.rows.items()},
+                length=int(self.length[i]),
+                ret=float(self.ret[i]),
+                episode_end=int(self.end[i]) if self.end[i] >= 0 else None,
+                stopped=bool(self.stopped[i]),
+                checkpoints=self.checkpoints[i],
+            )
+        return out

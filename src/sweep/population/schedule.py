@@ -19,6 +19,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
+
+def step_flags(t, eval_every, total):
+    """(checkpoint now, stop now) after the step that made ``num_timesteps`` = t (ints or
+    arrays): SB3's checkpoint callback fires at multiples of eval_every and at total, and
+    returns False (stop) at total."""
+    t = np.asarray(t)
+    return (t % eval_every == 0) | (t == total), t >= total
+
 
 @dataclass
 class MemberSchedule:
@@ -30,16 +40,6 @@ class MemberSchedule:
     owed: int = 0  # updates due before the member's next action
     done: bool = False
     log: list[tuple[int, int]] = field(default_factory=list)
-
-    def random_action(self) -> bool:
-        return self.num_timesteps < self.learning_starts
-
-    def env_step(self) -> tuple[bool, bool]:
-        """Count one step; returns (checkpoint now, stop now)."""
-        self.num_timesteps += 1
-        t = self.num_timesteps
-        stop = t >= self.total
-        return (t % self.eval_every == 0 or t == self.total), stop
 
     def end_episode(self, length: int) -> int:
         """A complete rollout of ``length`` steps: the updates SB3 runs now."""

@@ -31,8 +31,11 @@ class MemberStreams:
         children = np.random.SeedSequence([self.seed, STREAM_KEY]).spawn(3)
         self.noise, self.replay, self.target = (np.random.default_rng(c) for c in children)
 
-    def uniform_action(self) -> np.ndarray:
-        return self.action_space.sample()
+    def uniform_actions(self, n: int) -> np.ndarray:
+        """n warm-up actions, as n calls of ``action_space.sample()`` would draw (float32)."""
+        low, high = self.action_space.low, self.action_space.high
+        u = self.action_space.np_random.uniform(low, high, size=(n, *low.shape))
+        return u.astype(np.float32)[:, 0]
 
     def action_noise(self, std: float, shape: tuple[int, ...]) -> np.ndarray:
         return self.noise.normal(0.0, std, size=shape)
