@@ -11,6 +11,7 @@ this process, or side by side in ``processes`` worker processes.
 
 import copy
 import logging
+import os
 import shlex
 import sys
 from collections.abc import Sequence
@@ -90,9 +91,12 @@ class PopulationLauncher(Launcher):
         self.engine = EngineConf(
             device=device, precision=precision, max_population=max_population, threads=threads
         )
-        if n_jobs is not None and n_jobs > 0:
-            processes = n_jobs
+        cores = os.cpu_count() or 1
+        if n_jobs:  # launcher=joblib: its n_jobs (−1: all cores) sets the processes
+            processes = n_jobs if n_jobs > 0 else cores + 1 + n_jobs
         self.processes = max(1, int(processes))
+        if threads == 0 and self.processes > 1:  # share the cores, never oversubscribe
+            self.engine.threads = max(1, cores // self.processes)
         if submitit not in (None, "local", "slurm"):
             raise ValueError(f"hydra.launcher.submitit must be local or slurm, got {submitit!r}")
         self.submitit = submitit
