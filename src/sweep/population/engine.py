@@ -63,6 +63,16 @@ def resolve_device(device: str) -> str:
     return device
 
 
+def cpu_has_bf16() -> bool:
+    """Whether this CPU multiplies bf16 in hardware (AMX tiles or AVX512-BF16)."""
+    import torch
+
+    try:
+        return bool(torch.cpu._is_amx_tile_supported() or torch.cpu._is_avx512_bf16_supported())
+    except AttributeError:  # older torch: no probe, assume it does
+        return True
+
+
 def td3_settings(cfg: SweepConfig) -> TD3Settings:
     t = cfg.agent.td3
     return TD3Settings(
@@ -144,6 +154,11 @@ def run_population(
         raise ValueError("one run folder per cell")
     check_population(cfgs)
     device = resolve_device(eng.device)
+    if eng.precision == "bf16" and device == "cpu" and not cpu_has_bf16():
+        log.warning(
+            "precision=bf16 on a CPU without AMX or AVX512-BF16: torch emulates bf16 matmuls "
+            "here (about 10x slower than fp32; bench/README.md)"
+        )
     if eng.threads > 0:
         torch.set_num_threads(eng.threads)
     engine = {**dataclasses.asdict(eng), "device": device, "members": len(cfgs)}
