@@ -11,6 +11,7 @@ defaults:
   - fidelity: paper
   - forcing: authors_code
   - launcher: local
+  - engine: sb3          # after launcher: engine=population replaces the launcher
   - _self_
   - optional experiment: null
 

@@ -5,10 +5,15 @@
 # run as single runs. Each member writes its own run folder (docs/run-folder.md).
 defaults:
   - override /hydra/launcher: sweep_population
+engine:
+  name: population
+  device: auto          # auto | cpu | cuda
+  precision: fp32       # fp32 | bf16 (bf16 matmuls, fp32 weights, Adam state and targets)
+  max_population: 30    # members per process
 hydra:
   launcher:
-    device: auto        # auto | cpu | cuda
-    precision: fp32     # fp32 | bf16 (bf16 matmuls, fp32 weights, Adam state and targets)
-    max_population: 30  # members per process
+    device: ${engine.device}
+    precision: ${engine.precision}
+    max_population: ${engine.max_population}
     threads: 0          # torch threads per population process (0: torch's default)
     processes: 1        # populations trained side by side (one process each)

@@ -115,6 +115,17 @@ class ForcingConf:
 
 
 @dataclass
+class EngineConf:
+    """How TD3 cells train (``conf/engine``): ``sb3`` (one SB3 process per run, the
+    reference) or ``population`` (many members per process, ``sweep.population``)."""
+
+    name: str = "sb3"
+    device: str = "cpu"  # auto | cpu | cuda
+    precision: str = "fp32"  # fp32 | bf16
+    max_population: int = 1
+
+
+@dataclass
 class FinalEvalConf:
     disturbance: str = MISSING
     episodes: int = 10
@@ -133,6 +144,7 @@ class SweepConfig:
     scale: ScaleConf = MISSING
     fidelity: FidelityConf = MISSING
     forcing: ForcingConf = MISSING
+    engine: EngineConf = field(default_factory=EngineConf)
     seed: int = 0
     name: str = "default"
     runs_dir: str = "runs"

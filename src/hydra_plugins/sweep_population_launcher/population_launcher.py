@@ -108,6 +108,7 @@ class PopulationLauncher(Launcher):
         self.config, self.hydra_context = config, hydra_context
 
     def _jobs(self, job_overrides, initial_job_idx):
+        from sweep.launch import resolve_config  # noqa: PLC0415 (the plugin loads before sweep)
 
         jobs = []
         for i, overrides in enumerate(job_overrides):
@@ -125,7 +126,7 @@ class PopulationLauncher(Launcher):
             task = copy.deepcopy(sweep_config)  # what Hydra's run_job gives the task function
             with read_write(task), open_dict(task):
                 del task["hydra"]
-            jobs.append((idx, list(overrides), sweep_config, OmegaConf.to_object(task), out))
+            jobs.append((idx, list(overrides), sweep_config, resolve_config(task), out))
         return jobs
 
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
@@ -140,7 +141,7 @@ class PopulationLauncher(Launcher):
         singles = []
         for job in jobs:
             cfg = job[3]
-            if cfg.agent.name == "td3" and cfg.env.name == "wagner":
+            if cfg.agent.name == "td3" and cfg.env.name == "wagner":  # the batched env
                 groups.setdefault(compatibility_key(cfg), []).append(job)
             else:
                 singles.append(job)

@@ -39,7 +39,7 @@ def load(path: Path, key: str) -> dict[str, np.ndarray] | None:
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}
-    except Exception:  # noqa: BLE001 - any unreadable file is a miss
+    except Exception:
         return None
     stored_key = arrays.pop("__key__", None)
     stored_sum = arrays.pop("__checksum__", None)

@@ -26,7 +26,7 @@ except ImportError:  # pragma: no cover
 
 
 @njit(cache=True)
-def advect(omega, psi, ca, sa, ad, xs, ys, inv2dx, invdx, ux, vy, out, want_cfl):  # noqa: PLR0913
+def advect(omega, psi, ca, sa, ad, xs, ys, inv2dx, invdx, ux, vy, out, want_cfl):
     """N = −∇·(ω û) at interior nodes (see ``advection.py``); returns max(|û_x|+|û_y|)/Δx.
 
     ux: work array (nx − 1, ny) for û_x at (i+½, j); vy: (nx, ny − 1) for û_y at (i, j+½).

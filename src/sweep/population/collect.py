@@ -16,12 +16,12 @@ on lift or truncated at n_steps) or at its step budget.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from sweep.envs import build_parts
 from sweep.envs.memory import push
 from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP
 from sweep.population.schedule import MemberSchedule, step_flags
@@ -52,19 +52,24 @@ class WagnerMembers:
 
     def __init__(self, specs: Sequence[dict]) -> None:
         self.P = len(specs)
-        self.params, self.memory, self.samplers = [], [], []
+        self.params, self.memory, self.samplers, self.obs_sets = [], [], [], []
         groups: dict[tuple, list[int]] = {}
         for m, spec in enumerate(specs):
             name, memory, kw = split_spec(spec)
             if name != "wagner":
                 raise ValueError(f"the batched population env is Wagner's, not {name!r}")
+            dist, obs_set = build_parts(name, kw.pop("disturbance"), kw.pop("obs"), **kw)
             params = WagnerEnvParams(**{**kw, "terminate_on_lift": True})
             self.params.append(params)
             self.memory.append(memory)
-            self.samplers.append(WagnerPOMDP(params).disturbance)
-            key = (memory, dataclasses.replace(params, disturbance="smooth"))
+            self.samplers.append(dist)
+            self.obs_sets.append(obs_set)
+            key = (memory, params, obs_set)  # members that differ only in their disturbance
             groups.setdefault(key, []).append(m)
-        self.groups = [(WagnerPOMDP(self.params[ms[0]]), np.array(ms)) for ms in groups.values()]
+        self.groups = [
+            (WagnerPOMDP(self.params[ms[0]], None, self.obs_sets[ms[0]]), np.array(ms))
+            for ms in groups.values()
+        ]
         sizes = {core.obs_size * self.memory[ms[0]] for core, ms in self.groups}
         if len(sizes) != 1:
             raise ValueError(f"members' observation sizes differ: {sorted(sizes)}")

@@ -74,22 +74,22 @@ def cpu_has_bf16() -> bool:
 
 
 def td3_settings(cfg: SweepConfig) -> TD3Settings:
-    t = cfg.agent.td3
+    t = cfg.agent.params  # the SB3 TD3 arguments of conf/agent/td3.yaml
     return TD3Settings(
-        net_arch=tuple(int(n) for n in t.net_arch),
-        learning_rate=float(t.learning_rate),
-        batch_size=int(t.batch_size),
-        tau=float(t.tau),
-        gamma=float(t.gamma),
-        policy_delay=int(t.policy_delay),
-        target_policy_noise=float(t.target_policy_noise),
-        target_noise_clip=float(t.target_noise_clip),
+        net_arch=tuple(int(n) for n in t["policy_kwargs"]["net_arch"]),
+        learning_rate=float(t["learning_rate"]),
+        batch_size=int(t["batch_size"]),
+        tau=float(t["tau"]),
+        gamma=float(t["gamma"]),
+        policy_delay=int(t["policy_delay"]),
+        target_policy_noise=float(t["target_policy_noise"]),
+        target_noise_clip=float(t["target_noise_clip"]),
     )
 
 
 def compatibility_key(cfg: SweepConfig) -> tuple:
     """Cells with equal keys can share one population."""
-    t = cfg.agent.td3
+    t = cfg.agent.params
     spec = env_spec(cfg)
     return (
         cfg.env.name,
@@ -97,10 +97,10 @@ def compatibility_key(cfg: SweepConfig) -> tuple:
         cfg.memory,
         cfg.fidelity.name,
         td3_settings(cfg),
-        t.policy,
-        tuple(t.train_freq),
-        t.gradient_steps,
-        t.action_noise_std,
+        t["policy"],
+        tuple(t["train_freq"]),
+        t["gradient_steps"],
+        t["action_noise_std"],
         tuple(sorted((k, str(v)) for k, v in spec.items() if k != "disturbance")),
     )
 
@@ -108,14 +108,14 @@ def compatibility_key(cfg: SweepConfig) -> tuple:
 def check_population(cfgs: Sequence[SweepConfig]) -> None:
     for cfg in cfgs:
         validate(cfg)
-        if cfg.agent.name != "td3":
+        if cfg.agent.node.get("_target_") != "sweep.training.agents.make_td3":
             raise ValueError(f"the population engine trains TD3 cells, not agent={cfg.agent.name}")
         if cfg.env.name != "wagner":
             raise ValueError(
                 "the population engine's batched env is Wagner's (viscous: engine=sb3)"
             )
-        t = cfg.agent.td3
-        if list(t.train_freq) != [1, "episode"] or t.gradient_steps != -1:
+        t = cfg.agent.params
+        if list(t["train_freq"]) != [1, "episode"] or t["gradient_steps"] != -1:
             raise ValueError(
                 "the population engine follows train_freq=[1, episode], gradient_steps=-1"
             )
@@ -187,7 +187,7 @@ def _train(cfgs, runs, todo, template, device, eng) -> None:
     s = td3_settings(cfgs[0])
     envs = WagnerMembers([env_spec(c, terminate_on_lift=True) for c in cfgs])
     learner = PopulationTD3(P, envs.obs_dim, 1, s, device=device, precision=eng.precision)
-    capacity = min(int(cfgs[0].agent.td3.buffer_size), max(c.total_steps for c in cfgs))
+    capacity = min(int(cfgs[0].agent.params["buffer_size"]), max(c.total_steps for c in cfgs))
     buffer = PopulationReplayBuffer(P, capacity, envs.obs_dim, 1, device=device)
     streams, schedules = [], []
 
@@ -205,7 +205,7 @@ def _train(cfgs, runs, todo, template, device, eng) -> None:
         )
         latest = r.start(controller(p))
         sch = MemberSchedule(
-            cfg.total_steps, int(cfg.agent.td3.learning_starts), cfg.scale.eval_every
+            cfg.total_steps, int(cfg.agent.params["learning_starts"]), cfg.scale.eval_every
         )
         if latest is None:
             load_member(learner, p, sb3_model(cfg).policy.state_dict())
@@ -236,7 +236,7 @@ def _train(cfgs, runs, todo, template, device, eng) -> None:
         done=done,
     )
     trainer = PopulationTrainer(
-        learner, buffer, envs, streams, schedules, cfgs[0].agent.td3.action_noise_std, hooks
+        learner, buffer, envs, streams, schedules, cfgs[0].agent.params["action_noise_std"], hooks
     )
     try:
         while not trainer.done():
