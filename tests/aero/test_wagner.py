@@ -9,6 +9,8 @@ from sweep.aero.wagner import (
     I_AEFF,
     I_ALPHA,
     I_HDOT,
+    I_W1,
+    I_W2,
     JONES_A,
     JONES_B,
     JONES_C,
@@ -139,3 +141,45 @@ def test_sensors_off_the_plate_are_rejected():
 def test_bad_model_options_name_the_allowed_ones():
     with pytest.raises(ValueError, match="'zoh', 'held'"):
         WagnerParams(wake_input="euler")
+
+
+@pytest.mark.parametrize("wake_input", ["zoh", "held"])
+def test_authors_code_wake_c_shifts_the_lift_by_the_rounding_of_c1(wake_input):
+    """Ĉ₁ = 0.2161 (authors' code) vs the exact 0.216015: on one trajectory the lifts differ
+    by exactly ΔĈ₁·x̂₁ (the states do not depend on Ĉ), and only the exact Ĉ reproduces
+    Jones' step response Φ(t) to 1e−6 (the rounded one misses it by ≈ 1e−4)."""
+    exact = WagnerModel(WagnerParams(wake_input=wake_input, wake_c="exact"))
+    code = WagnerModel(WagnerParams(wake_input=wake_input, wake_c="authors_code"))
+    np.testing.assert_array_equal(exact.ad, code.ad)
+    assert code.c[I_W1] == 0.2161 and code.c[I_W2] == 0.0273
+    assert exact.c[I_W1] == pytest.approx(0.216015, abs=1e-12)
+    rng = np.random.default_rng(3)
+    x = np.zeros((2, 6))
+    step_err = {"exact": 0.0, "code": 0.0}
+    for _ in range(400):
+        u = np.c_[rng.uniform(-0.01, 0.01, 2), rng.uniform(-0.1, 0.1, 2)]
+        diff = code.lift(x, u) - exact.lift(x, u)
+        np.testing.assert_allclose(diff, (0.2161 - JONES_C[0]) * x[:, I_W1], rtol=1e-9, atol=1e-16)
+        np.testing.assert_allclose(
+            code.lift_circulatory(x) - exact.lift_circulatory(x), diff, rtol=1e-9, atol=1e-16
+        )
+        x = exact.step(x, u)
+    phi, gam = zoh(JONES_A, JONES_B[:, None], 0.1)
+    w = np.zeros(2)
+    for k in range(1001):
+        target = jones_step_response(k * 0.1)
+        step_err["exact"] = max(step_err["exact"], abs(JONES_C @ w + JONES_D - target))
+        step_err["code"] = max(step_err["code"], abs(JONES_C_PAPER @ w + JONES_D - target))
+        w = phi @ w + gam[:, 0]
+    assert step_err["exact"] < 1e-6 < 5e-5 < step_err["code"] < 5e-4
+
+
+def test_fidelity_picks_the_wake_c():
+    """fidelity=authors_code: the env's model uses Ĉ = [0.2161, 0.0273]; paper: the exact Ĉ."""
+    from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP
+
+    code = WagnerPOMDP(WagnerEnvParams(fidelity="authors_code")).model
+    paper = WagnerPOMDP(WagnerEnvParams(fidelity="paper")).model
+    np.testing.assert_array_equal(code.c[I_W1 : I_W2 + 1], [0.2161, 0.0273])
+    np.testing.assert_array_equal(paper.c[I_W1 : I_W2 + 1], JONES_C)
+    assert JONES_C[0] != 0.2161

@@ -13,7 +13,8 @@ angle of attack α and the heave rate ḣ appended so they can be observed::
     c_L = 2π D̂ α_eff + (π c / 2U) α̇ + Ĉ x̂ − (π c / 2U²) ḧ − (π c d / 2U²) α̈
 
 with Â = [[−0.691, −0.0546], [1, 0]], B̂ = [1, 0]ᵀ, Ĉ = [0.216015, 0.0273] (the paper
-rounds Ĉ₁ to 0.2161), D̂ = 0.5.
+rounds Ĉ₁ to 0.2161; ``wake_c="authors_code"`` uses that rounded Ĉ, as the authors' code
+does), D̂ = 0.5.
 Nondimensional units U = c = ρ = 1; d is the pivot's distance behind the midchord.
 
 The inputs are piecewise constant over a step τ, so the exact zero-order-hold
@@ -48,6 +49,9 @@ INPUT_NAMES = ("h_ddot", "alpha_ddot")
 I_AEFF, I_ADOT, I_W1, I_W2, I_ALPHA, I_HDOT = range(6)
 
 WAKE_INPUTS = ("zoh", "held")
+WAKE_CS = ("exact", "authors_code")
+#: Ĉ of the Jones wake by ``WagnerParams.wake_c``
+WAKE_C = {"exact": JONES_C, "authors_code": JONES_C_PAPER}
 PRESSURE_FACTORS = ("paper", "authors_code")
 
 
@@ -76,22 +80,28 @@ class WagnerParams:
     (paper); ``"held"`` holds the wake input 2π α_eff at its start-of-step value (the
     authors' code). pressure_factor: ``"paper"`` uses √((c/2 − x̂)/(c/2 + x̂)) for the
     circulatory pressure (singular at the leading edge), ``"authors_code"`` its inverse.
+    wake_c: Ĉ of the wake output, ``"exact"`` (Ĉ₁ = 0.216015 from Jones' coefficients, the
+    paper's system) or ``"authors_code"`` (Ĉ = [0.2161, 0.0273], the rounded values the
+    authors' code uses; the lift differs by 8.5e−5·x̂₁).
     """
 
     tau: float = 0.1
     pivot: float = 0.0
     wake_input: str = "zoh"
     pressure_factor: str = "paper"
+    wake_c: str = "exact"
 
     def __post_init__(self) -> None:
         check_choice("wake_input", self.wake_input, WAKE_INPUTS)
+        check_choice("wake_c", self.wake_c, WAKE_CS)
         check_choice("pressure_factor", self.pressure_factor, PRESSURE_FACTORS)
         if not self.tau > 0:
             raise ValueError(f"tau must be > 0, got {self.tau!r}")
 
 
-def continuous_system(pivot: float = 0.0) -> tuple[np.ndarray, ...]:
-    """Continuous (A, B, C, D) of the augmented system (states and inputs as module doc)."""
+def continuous_system(pivot: float = 0.0, wake_c: str = "exact") -> tuple[np.ndarray, ...]:
+    """Continuous (A, B, C, D) of the augmented system (states and inputs as module doc);
+    ``wake_c`` picks Ĉ (:data:`WAKE_C`)."""
     d = pivot
     a = np.zeros((6, 6))
     a[I_AEFF, I_ADOT] = 1.0
@@ -105,7 +115,7 @@ def continuous_system(pivot: float = 0.0) -> tuple[np.ndarray, ...]:
     c = np.zeros(6)
     c[I_AEFF] = 2 * np.pi * JONES_D
     c[I_ADOT] = np.pi / 2
-    c[I_W1 : I_W2 + 1] = JONES_C
+    c[I_W1 : I_W2 + 1] = WAKE_C[wake_c]
     dd = np.array([-np.pi / 2, -np.pi * d / 2])
     return a, b, c, dd
 
@@ -118,7 +128,8 @@ class WagnerModel:
 
     def __init__(self, params: WagnerParams | None = None) -> None:
         self.params = p = params or WagnerParams()
-        self.a, self.b, self.c, self.d = continuous_system(p.pivot)
+        self.a, self.b, self.c, self.d = continuous_system(p.pivot, p.wake_c)
+        self.wake_c = WAKE_C[p.wake_c]
         ad, bd = zoh(self.a, self.b, p.tau)
         if p.wake_input == "held":
             # Wake driven by 2π α_eff(t_k) held over the step; the rigid states stay exact.
@@ -158,7 +169,7 @@ class WagnerModel:
 
     def lift_circulatory(self, x: np.ndarray) -> np.ndarray:
         """c_L,cir = Ĉ x̂ + D̂ · 2π α_eff."""
-        return x[:, I_W1 : I_W2 + 1] @ JONES_C + JONES_D * 2 * np.pi * x[:, I_AEFF]
+        return x[:, I_W1 : I_W2 + 1] @ self.wake_c + JONES_D * 2 * np.pi * x[:, I_AEFF]
 
     def pressure(self, x: np.ndarray, u: np.ndarray, xhat: np.ndarray) -> np.ndarray:
         """Pressure jump Δp = p_lower − p_upper at body positions x̂, shape (B, S).

@@ -57,6 +57,7 @@ class WagnerEnvParams:
             tau=self.tau,
             wake_input="held" if code else "zoh",
             pressure_factor="authors_code" if code else "paper",
+            wake_c="authors_code" if code else "exact",
         )
 
 
