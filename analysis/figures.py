@@ -33,6 +33,7 @@ WAGNER_BOXPLOTS = "python -m sweep.launch experiment=wagner_boxplots -m seed=0-9
 WAGNER_RESPONSES = "python -m sweep.launch experiment=wagner_responses"
 VISCOUS_CURVES = "python -m sweep.launch experiment=viscous_curves -m seed=0-9"
 VISCOUS_BASELINES = "python -m sweep.launch experiment=viscous_baselines -m"
+VISCOUS_CONVERGENCE = "python -m sweep.launch experiment=viscous_convergence -m"
 
 _W, _V, _TD3 = ("wagner",), ("viscous",), ("td3",)
 _OBS_MEM = ("obs", "memory")
@@ -66,6 +67,18 @@ def _wagner_rl(sources: tuple[str, ...], trained: tuple[str, ...]) -> Need:
 def _viscous_baselines(agents: tuple[str, ...], sources: tuple[str, ...]) -> Need:
     filters = {"env": _V, "agent": agents, "disturbance": ("two_pulses",)}
     return Need("baselines", "viscous_baselines", filters, sources, VISCOUS_BASELINES)
+
+
+def _viscous_convergence() -> Need:
+    """The grid-convergence runs (every grid: the grid is read from each run's config.yaml)."""
+    filters = {"env": _V, "agent": ("none", *P_AGENTS)}
+    return Need(
+        "convergence",
+        "viscous_convergence",
+        filters,
+        _both("episodes", ("representative", "extreme")),
+        VISCOUS_CONVERGENCE,
+    )
 
 
 def _viscous_rl(sources: tuple[str, ...], role: str = "rl", seeds=SEEDS_0_9) -> Need:
@@ -187,8 +200,10 @@ FIGURES: tuple[FigureSpec, ...] = (
         (
             _viscous_baselines(("none", *P_AGENTS), _both("episodes", _VD)),
             _viscous_rl(_both("episodes", _VD)),
+            _viscous_convergence(),
         ),
     ),
+    FigureSpec("viscous_convergence", vf.draw_convergence, (_viscous_convergence(),)),
     FigureSpec(
         "viscous_episodes",
         vf.draw_episodes,

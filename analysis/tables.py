@@ -235,6 +235,17 @@ def viscous_table_text(table: pd.DataFrame) -> tuple[pd.DataFrame, list[str]]:
         text[md] = ours
         text[f"{md} (paper)"] = paper
         latex += [tex, f"{tex} (paper)"]
+    verdicts = [f"{m}_verdict" for m in TABLE_METRICS if f"{m}_verdict" in table]
+    if verdicts:
+        text["verdict"] = [
+            "; ".join(
+                f"{TABLE_METRICS[c.removesuffix('_verdict')][0]}: {v}"
+                for c, v in zip(verdicts, vs, strict=True)
+                if v
+            )
+            for vs in zip(*(table[c] for c in verdicts), strict=True)
+        ]
+        latex.append("verdict")
     return text, latex
 
 

@@ -9,10 +9,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 from matplotlib import patheffects
 from matplotlib.lines import Line2D
 
+from . import convergence as cv
 from . import plots
 from .load import RunData, load_vorticity
 from .metrics import best_seed, training_curve
@@ -31,7 +33,7 @@ from .style import (
     agent_style,
     gain_of,
 )
-from .tables import viscous_table, viscous_table_text, write_table
+from .tables import TABLE_METRICS, viscous_table, viscous_table_text, write_table
 from .wagner_figures import _episode, _letter, best_rl_series
 
 PULSES = ("one_pulse", "two_pulses", "three_pulses")
@@ -144,8 +146,76 @@ def draw_table(data: RunData, select: Selector, out: Output, stem: str) -> list[
     if ep.empty:
         return []
     table = viscous_table(ep)
+    conv = cv.convergence_table(cv.convergence_frame(select(data.episodes, "convergence")))
+    if not conv.empty:
+        found = cv.verdicts(conv)
+        for metric in TABLE_METRICS:
+            table[f"{metric}_verdict"] = [
+                found.get((e, r, metric), "")
+                for e, r in zip(table["episode"], table["row"], strict=True)
+            ]
     text, latex = viscous_table_text(table)
     return write_table(text, table, out.dir, stem, latex_headers=latex)
+
+
+def draw_convergence(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
+    """‖c_L‖₁ and return against Δx per controller (colour) and episode (column): the
+    paper's box (lines), the larger box at Δx = 0.015 (squares), the Richardson
+    extrapolation at Δx = 0 where the sequence is monotone (open circles), the paper's value
+    at its Δx = 0.015 (stars). Writes the convergence table (``<stem>.md``, ``.csv``) too."""
+    frame = cv.convergence_frame(select(data.episodes, "convergence"))
+    if frame.empty:
+        return []
+    table = cv.convergence_table(frame)
+    files = write_table(cv.convergence_text(table), table, out.dir, stem, formats=("md", "csv"))
+    episodes = [e for e in DETERMINISTIC if (frame["episode"] == e).any()]
+    metrics = ("cl_l1", "return")
+    with plt.rc_context(PAPER_RC):
+        fig, axes = plt.subplots(
+            2, len(episodes), figsize=(TEXT_WIDTH, 4.2), squeeze=False, layout="constrained"
+        )
+        for j, episode in enumerate(episodes):
+            for i, metric in enumerate(metrics):
+                ax = axes[i, j]
+                for agent in cv.AGENTS:
+                    rows = frame[(frame["episode"] == episode) & (frame["agent"] == agent)]
+                    if rows.empty:
+                        continue
+                    style = agent_style(agent)
+                    color = style["color"]
+                    small = rows[~rows["big_box"]].sort_values("dx")
+                    ax.plot(
+                        small["dx"], small[metric], marker=".", label=agent_label(agent), **style
+                    )
+                    big = rows[rows["big_box"]]
+                    ax.plot(big["dx"] + 2e-4, big[metric], "s", mfc="none", color=color, ms=4)
+                    row = table[
+                        (table["episode"] == episode)
+                        & (table["agent"] == agent)
+                        & (table["metric"] == metric)
+                    ]
+                    if len(row) and np.isfinite(row["extrapolated"].iloc[0]):
+                        ax.plot([0.0], row["extrapolated"], "o", mfc="none", color=color, ms=4)
+                    paper = cv.PAPER_TABLE[(episode, agent)][metric][0]
+                    ax.plot([cv.PAPER_DX - 2e-4], [paper], "*", color=color, ms=6)
+                ax.set_xlim(-0.0008, 0.0165)
+                ticks = [0.0, *sorted(frame["dx"].unique())]
+                ax.set_xticks(ticks, [f"{t:.4g}" for t in ticks])
+                ax.set_ylabel(LABELS[metric])
+                if i == 0:
+                    ax.set_title(f"{_letter(j)} {DISTURBANCE_LABELS[episode]} episode")
+                else:
+                    ax.set_xlabel(r"$\Delta x$ [$c$]")
+        handles, texts = axes[0, 0].get_legend_handles_labels()
+        marks = [
+            Line2D([], [], color=BLACK, marker="*", ls="none", ms=6),
+            Line2D([], [], color=BLACK, marker="s", mfc="none", ls="none", ms=4),
+            Line2D([], [], color=BLACK, marker="o", mfc="none", ls="none", ms=4),
+        ]
+        handles += marks
+        texts += ["paper", "larger box", r"Richardson ($\Delta x \to 0$)"]
+        fig.legend(handles, texts, loc="outside upper center", ncols=4)
+        return files + save(fig, out, stem)
 
 
 def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
