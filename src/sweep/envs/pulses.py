@@ -20,7 +20,10 @@ delayed by U[0, 1.5]. Per pulse the draws are, in this order: σ_x, σ_y, y₀, 
 Names: ``one_pulse``, ``two_pulses``, ``three_pulses`` (random); ``representative`` (two
 pulses, y₀ = −0.125, every other parameter at its mean, t₀ = 0.5 and 1.25) and ``extreme``
 (three pulses at t₀ = 0.5, 0.8, 1.1, y₀ = ∓0.25, the strongest amplitudes, σ = 0.04)
-(deterministic); ``none`` (no pulse: tests); ``custom`` (an explicit list of pulses).
+(deterministic); ``extreme_ax3``: the extreme episode with A_x = 3, the top of the text's
+horizontal range, instead of the forcing's amp_x_max (docs/fidelity.md: on Δx/2 it gives the
+paper's no-control numbers, on the paper's grid none of the readings does); ``none`` (no
+pulse: tests); ``custom`` (an explicit list of pulses).
 Units: U = c = ρ = 1.
 """
 
@@ -43,6 +46,7 @@ VISCOUS_DISTURBANCES = (
     "three_pulses",
     "representative",
     "extreme",
+    "extreme_ax3",
     "none",
     "custom",
 )
@@ -193,17 +197,26 @@ def representative(
     )
 
 
+#: A_x of ``extreme_ax3``: the upper bound of the paper text's D_x range [0, 3]
+TEXT_AMP_X_MAX = FORCING["paper_text"].amp_x_max
+
+
 def extreme(
-    forcing: Forcing = FORCING["authors_code"], ranges: PulseRanges = PulseRanges()
+    forcing: Forcing = FORCING["authors_code"],
+    ranges: PulseRanges = PulseRanges(),
+    amp_x: float | None = None,
 ) -> FixedPulses:
     """Three pulses at t₀ = 0.5, 0.8, 1.1 and y₀ = −0.25, 0.25, −0.25, amplitudes at the
-    strongest values of their ranges (A_x = amp_x_max, A_y = +3, −3, +3), σ_x = σ_y = 0.04."""
+    strongest values of their ranges (A_x = amp_x_max unless ``amp_x`` is given, A_y = +3,
+    −3, +3: the end of each interval with the larger magnitude, aimed at the plate),
+    σ_x = σ_y = 0.04."""
     sigma = ranges.sigma[0]
+    amp_x = forcing.amp_x_max if amp_x is None else float(amp_x)
     out = []
     for t0, y0 in ((0.5, ranges.y0[0]), (0.8, ranges.y0[1]), (1.1, ranges.y0[0])):
         lo, hi = ranges.amp_y_bounds(y0)
         ay = hi if abs(hi) >= abs(lo) else lo
-        out.append(forcing.pulse(y0, sigma, sigma, t0, forcing.amp_x_max, ay))
+        out.append(forcing.pulse(y0, sigma, sigma, t0, amp_x, ay))
     return FixedPulses(tuple(out))
 
 
@@ -273,6 +286,8 @@ def make_pulse_disturbance(
         dist = representative(f, ranges)
     elif name == "extreme":
         dist = extreme(f, ranges)
+    elif name == "extreme_ax3":
+        dist = extreme(f, ranges, amp_x=TEXT_AMP_X_MAX)
     else:
         dist = RandomPulses(RANDOM_PULSES[name], f, ranges)
         # the extremes of the ranges must fit in the box too
