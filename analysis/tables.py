@@ -5,6 +5,8 @@ controller, the return, ‖c_L‖₁ = τ Σ_k |c_L,k|, ‖α̈‖₁ = τ Σ_k 
 baseline is one deterministic policy, an RL row the mean ± std (ddof = 0) over its
 policies (seeds) of each policy's episode. The paper's values are hard-coded
 (:data:`PAPER_TABLE`, from ``paper/main.tex``) and written beside ours as ``(paper)``.
+Where grid-convergence runs exist, a ``verdict`` column gives each cell's verdict
+(:mod:`analysis.convergence`, docs/fidelity.md).
 """
 
 from __future__ import annotations
