@@ -1,6 +1,7 @@
 # @package _global_
 # Grid convergence of the viscous Table (docs/fidelity.md): no control and P-control with
-# K_p = 0.25, 0.5, 0.75, 1.0 on the representative and extreme episodes, at Δx = 0.015
+# K_p = 0.25, 0.5, 0.75, 1.0 on the representative and extreme episodes (and extreme_ax3,
+# the extreme episode with A_x = 3, docs/fidelity.md §2), at Δx = 0.015
 # (the paper's), 0.015/√2 and 0.0075, and on a larger box at Δx = 0.015 (conf/grid/*.yaml:
 # Δt = τ/round(τ/(0.4Δx)), integrating-factor taps and plate points scaled):
 #   python -m sweep.launch experiment=viscous_convergence -m
@@ -18,10 +19,11 @@ disturbance:
 final_evals:
   - {disturbance: representative, episodes: 1, series: 1}
   - {disturbance: extreme, episodes: 1, series: 1}
+  - {disturbance: extreme_ax3, episodes: 1, series: 1}
 hydra:
   sweep:
     subdir: ${hydra:runtime.choices.grid}/${env.name}__${disturbance.name}__${obs.name}__m${memory}__${agent.label}/seed_${seed}
   sweeper:
     params:
-      grid: paper,dx_sqrt2,dx2,big_box
+      grid: paper,dx_sqrt2,big_box,dx2
       agent: none,p025,p050,p075,p100

@@ -57,7 +57,9 @@ def test_every_option_composes_validates_and_instantiates(group):
                 baseline_controller(cfg).reset(1)
 
 
-VISCOUS_DIST = {"one_pulse", "two_pulses", "three_pulses", "representative", "extreme"}
+VISCOUS_DIST = {
+    "one_pulse", "two_pulses", "three_pulses", "representative", "extreme", "extreme_ax3"
+}  # fmt: skip
 
 
 SPEC_TD3 = dict(
