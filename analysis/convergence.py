@@ -1,7 +1,8 @@
 """Grid convergence of the viscous Table (experiment ``viscous_convergence``) and its verdicts.
 
-Each run of the experiment holds the representative and the extreme episode of one
-controller (none, P ×4) on one grid; the grid is the run's ``env.kwargs.solver`` in its
+Each run of the experiment holds the representative and the extreme episode (and
+``extreme_ax3``, the extreme episode with A_x = 3, compared with the paper's extreme column)
+of one controller (none, P ×4) on one grid; the grid is the run's ``env.kwargs.solver`` in its
 ``config.yaml`` (absent keys: the paper's Δx = 0.015 on [−1.25, 1.5] × [−0.5, 0.5]).
 
 For a metric f on the three spacings h₁ > h₂ > h₃ of constant ratio r = h₁/h₂ (here √2),
@@ -32,13 +33,15 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .tables import PAPER_TABLE, TABLE_EPISODES, TABLE_METRICS, TABLE_ROWS
+from .tables import PAPER_TABLE, TABLE_METRICS, TABLE_ROWS
 
 PAPER_DX = 0.015
 PAPER_BOX = ((-1.25, 1.5), (-0.5, 0.5))
 TOLERANCE = 0.02
 FLOORS = {"return": 100.0}
 AGENTS = tuple(key for key, _ in TABLE_ROWS if not key.startswith("td3"))
+#: episodes of the study → the paper's Table episode they are compared with
+EPISODES = {"representative": "representative", "extreme": "extreme", "extreme_ax3": "extreme"}
 MATCHES, MATCHES_HERE, CONVERGED, NOT_CONVERGED = (
     "matches",
     "matches on the paper's grid, not converged",
@@ -66,8 +69,9 @@ def _is_paper_box(solver: Mapping[str, Any]) -> bool:
 
 def convergence_frame(episodes: pd.DataFrame) -> pd.DataFrame:
     """One row per (episode, agent, grid): columns episode, agent, dx, big_box and the
-    Table metrics in the Table's units (C̄_P ×10³)."""
-    df = episodes[episodes["label"].isin(TABLE_EPISODES) & episodes["agent"].isin(AGENTS)]
+    Table metrics in the Table's units (C̄_P ×10³); NaN for an episode that ended early (a
+    solver blow-up or a violated constraint: no Table cell is such an episode)."""
+    df = episodes[episodes["label"].isin(list(EPISODES)) & episodes["agent"].isin(AGENTS)]
     rows = []
     solvers = {run: run_solver(run) for run in df["run"].unique()}
     for rec in df.to_dict("records"):
@@ -78,8 +82,9 @@ def convergence_frame(episodes: pd.DataFrame) -> pd.DataFrame:
             "dx": float(solver.get("dx", PAPER_DX)),
             "big_box": not _is_paper_box(solver),
         }
+        ended = str(rec.get("terminated", False)).strip().lower() in ("true", "1")
         for metric, (_, _, scale, _) in TABLE_METRICS.items():
-            row[metric] = float(rec[metric]) * scale
+            row[metric] = math.nan if ended else float(rec[metric]) * scale
         rows.append(row)
     cols = ["episode", "agent", "dx", "big_box", *TABLE_METRICS]
     out = pd.DataFrame(rows, columns=cols)
@@ -136,7 +141,7 @@ def convergence_table(frame: pd.DataFrame) -> pd.DataFrame:
             ours = float(small[metric].get(PAPER_DX, math.nan))
             finest = values[-1] if values else math.nan
             box = float(big[metric].iloc[0]) if len(big) else math.nan
-            paper = PAPER_TABLE[(episode, agent)][metric][0]
+            paper = PAPER_TABLE[(EPISODES[episode], agent)][metric][0]
             change = 100.0 * (finest - ours) / abs(ours) if ours else math.nan
             box_change = 100.0 * (box - ours) / abs(ours) if ours else math.nan
             rec = {"episode": episode, "agent": agent, "metric": metric}
@@ -148,7 +153,7 @@ def convergence_table(frame: pd.DataFrame) -> pd.DataFrame:
     table = pd.DataFrame(records)
     if table.empty:
         return table
-    order = {e: i for i, e in enumerate(TABLE_EPISODES)} | {a: i for i, a in enumerate(AGENTS)}
+    order = {e: i for i, e in enumerate(EPISODES)} | {a: i for i, a in enumerate(AGENTS)}
     keys = table[["episode", "agent"]].map(order.get)
     return table.loc[keys.sort_values(["episode", "agent"], kind="stable").index].reset_index(
         drop=True

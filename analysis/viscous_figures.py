@@ -168,11 +168,15 @@ def draw_convergence(data: RunData, select: Selector, out: Output, stem: str) ->
         return []
     table = cv.convergence_table(frame)
     files = write_table(cv.convergence_text(table), table, out.dir, stem, formats=("md", "csv"))
-    episodes = [e for e in DETERMINISTIC if (frame["episode"] == e).any()]
+    episodes = [e for e in cv.EPISODES if (frame["episode"] == e).any()]
     metrics = ("cl_l1", "return")
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
-            2, len(episodes), figsize=(TEXT_WIDTH, 4.2), squeeze=False, layout="constrained"
+            2,
+            len(episodes),
+            figsize=(TEXT_WIDTH * max(2, len(episodes)) / 2, 4.2),
+            squeeze=False,
+            layout="constrained",
         )
         for j, episode in enumerate(episodes):
             for i, metric in enumerate(metrics):
@@ -196,14 +200,15 @@ def draw_convergence(data: RunData, select: Selector, out: Output, stem: str) ->
                     ]
                     if len(row) and np.isfinite(row["extrapolated"].iloc[0]):
                         ax.plot([0.0], row["extrapolated"], "o", mfc="none", color=color, ms=4)
-                    paper = cv.PAPER_TABLE[(episode, agent)][metric][0]
+                    paper = cv.PAPER_TABLE[(cv.EPISODES[episode], agent)][metric][0]
                     ax.plot([cv.PAPER_DX - 2e-4], [paper], "*", color=color, ms=6)
                 ax.set_xlim(-0.0008, 0.0165)
                 ticks = [0.0, *sorted(frame["dx"].unique())]
                 ax.set_xticks(ticks, [f"{t:.4g}" for t in ticks])
                 ax.set_ylabel(LABELS[metric])
                 if i == 0:
-                    ax.set_title(f"{_letter(j)} {DISTURBANCE_LABELS[episode]} episode")
+                    title = DISTURBANCE_LABELS.get(episode, episode.replace("_", " "))
+                    ax.set_title(f"{_letter(j)} {title} episode")
                 else:
                     ax.set_xlabel(r"$\Delta x$ [$c$]")
         handles, texts = axes[0, 0].get_legend_handles_labels()

@@ -37,9 +37,15 @@ def write_run(
     finals: dict | None = None,
     eval_disturbances: tuple[str, ...] = (),
     config: bool = True,
+    grid: str | None = None,
+    solver: dict | None = None,
 ) -> Path:
-    """Write one run folder; ``finals`` maps label → (episodes, series | None, vorticity | None)."""
-    d = run_dir(root, name, env, disturbance, obs, memory, agent, seed)
+    """Write one run folder; ``finals`` maps label → (episodes, series | None, vorticity | None).
+    ``grid``: a folder between the experiment and the cell (viscous_convergence);
+    ``solver``: the env's solver overrides written to config.yaml."""
+    d = run_dir(
+        root / name if grid else root, grid or name, env, disturbance, obs, memory, agent, seed
+    )
     d.mkdir(parents=True, exist_ok=True)
     gain = float(agent.split("-")[1]) if agent.startswith("proportional-") else None
     cell = {
@@ -58,6 +64,8 @@ def write_run(
     }
     if config:
         doc = {"cell": cell, "env": {"_target_": "somewhere.Env"}, "seed": seed}
+        if solver is not None:
+            doc["env"]["kwargs"] = {"solver": dict(solver)}
         (d / "config.yaml").write_text(yaml.safe_dump(doc))
     (d / "command.txt").write_text(f"python -m sweep.launch experiment={name} seed={seed}\n")
     (d / "status.json").write_text(json.dumps({"state": "done", "steps": cell["total_steps"]}))
@@ -336,6 +344,58 @@ def build_viscous(root: Path) -> None:
         )
 
 
+#: viscous_convergence grids: folder → solver overrides (dx_sqrt2 rounded for the fixture)
+CONVERGENCE_GRIDS = {
+    "paper": {"dx": 0.015, "dt": 0.006},
+    "dx_sqrt2": {"dx": 0.015 / 2**0.5, "dt": 0.03 / 7},
+    "dx2": {"dx": 0.0075, "dt": 0.003},
+    "big_box": {"dx": 0.015, "xlim": [-2.0, 2.5], "ylim": [-1.0, 1.0]},
+}
+
+
+def convergence_metrics(label: str, gain: float, grid: str) -> dict[str, float]:
+    """The baselines' deterministic-episode metrics on a grid: the paper-grid value
+    (``viscous_metrics``) times 1 + 4(Δx − 0.015) (first order, limit at Δx → 0 known);
+    the larger box adds 1 % to ‖c_L‖₁."""
+    dx = CONVERGENCE_GRIDS[grid]["dx"]
+    m = viscous_metrics(label, gain, None)
+    out = {k: v * (1 + 4 * (dx - 0.015)) for k, v in m.items()}
+    if grid == "big_box":
+        out["cl_l1"] *= 1.01
+    return out
+
+
+def build_convergence(root: Path) -> None:
+    """viscous_convergence: none and P ×4 on every grid, the two deterministic episodes."""
+    for grid, solver in CONVERGENCE_GRIDS.items():
+        for gain in (0.0, *P_GAINS):
+            agent = "none" if gain == 0 else f"proportional-{gain}"
+            finals = {}
+            for label in ("representative", "extreme"):
+                m = convergence_metrics(label, gain, grid)
+                ep = episodes(
+                    [m["return"]],
+                    "viscous",
+                    cl=[m["cl_l1"]],
+                    add=[m["alpha_ddot_l1"]],
+                    power=[m["power_mean"]],
+                )
+                finals[label] = (ep, None, None)
+            write_run(
+                root,
+                "viscous_convergence",
+                "viscous",
+                "two_pulses",
+                "no_wake",
+                4,
+                agent,
+                0,
+                finals=finals,
+                grid=grid,
+                solver=solver,
+            )
+
+
 def build_demo(root: Path, name: str = "demo") -> None:
     """Smoke scale: 2 seeds, 4 checkpoints, obs no_wake/pressure, memory 2, with baselines."""
     for obs in ("no_wake", "pressure"):
@@ -379,5 +439,6 @@ def build_tree(root: Path) -> Path:
     """Every canonical experiment complete, plus a smoke-scale ``demo`` experiment."""
     build_wagner(root)
     build_viscous(root)
+    build_convergence(root)
     build_demo(root)
     return root

@@ -13,7 +13,7 @@ from analysis.load import load_all
 
 from . import fixture_runs as fx
 
-TABLES = {"viscous_table": ("md", "tex", "csv")}
+TABLES = {"viscous_table": ("md", "tex", "csv"), "viscous_convergence": ("png", "md", "csv")}
 
 
 @pytest.fixture(scope="module")
@@ -93,7 +93,7 @@ def test_selector_canonical_and_relaxed(run_data):
 def test_canonical_names_are_the_launcher_experiments():
     assert figures.CANONICAL_NAMES == {
         "wagner_curves", "wagner_baselines", "wagner_boxplots", "wagner_responses",
-        "viscous_curves", "viscous_baselines",
+        "viscous_curves", "viscous_baselines", "viscous_convergence",
     }  # fmt: skip
 
 

@@ -43,8 +43,12 @@ def test_grid_keeps_tau_whole_and_the_integrating_factor_exact(grid):
     p = ViscousEnvParams(solver=job.env.kwargs["solver"])
     sp = p.solver_params()
     assert p.substeps * sp.dt == pytest.approx(0.03, rel=1e-12)
-    assert sp.dt == pytest.approx(0.4 * sp.dx, rel=0.02)  # Δt = τ/round(τ/(0.4Δx))
-    assert p.substeps == round(0.03 / (0.4 * sp.dx))
+    corner = max(map(abs, sp.xlim)) + max(map(abs, sp.ylim))
+    # CFL of the free stream plus the box corners' motion at the env's |α̇| limit 1.8
+    assert (1.0 + 1.8 * corner) * sp.dt / sp.dx < 2.07
+    if grid != "big_box":
+        assert sp.dt == pytest.approx(0.4 * sp.dx, rel=0.02)  # Δt = τ/round(τ/(0.4Δx))
+        assert p.substeps == round(0.03 / (0.4 * sp.dx))
     b = sp.nu * 0.5 * sp.dt / sp.dx**2  # the half-step factor of IF-HERK
     assert 1.0 - heat_taps(b, sp.if_taps).sum() <= 5e-12
     assert sp.n_points == round(1.0 / (1.4 * sp.dx))
