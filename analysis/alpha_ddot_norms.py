@@ -76,7 +76,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     )
     print("|---" * (len(table) + 1) + "|")
     for c in ratios:
-        name = c.removesuffix(": paper/it")
+        name = c.removesuffix(": paper/it").replace("|", "\\|")  # Markdown cell
         print(f"| {name} | " + " | ".join(f"{v:.3f}" for v in table[c]) + " |")
 
 

@@ -8,7 +8,9 @@ of one controller (none, P ×4) on one grid; the grid is the run's ``env.kwargs.
 For a metric f on the three spacings h₁ > h₂ > h₃ of constant ratio r = h₁/h₂ (here √2),
 the differences e₂₁ = f₂ − f₁ and e₃₂ = f₃ − f₂ give, where the sequence is monotone and
 contracting (e₂₁e₃₂ > 0, |e₃₂| < |e₂₁|), the observed order p = ln(e₂₁/e₃₂)/ln r and the
-Richardson extrapolation f₀ = f₃ + e₃₂/(rᵖ − 1); elsewhere no extrapolation is made.
+Richardson extrapolation f₀ = f₃ + e₃₂/(rᵖ − 1), kept where 0.5 ≤ p ≤ 4 (below, 1/(rᵖ − 1) > 5.8
+amplifies the last difference into noise; above, the differences are round-off or
+cancellation); elsewhere no extrapolation is made.
 
 Verdict of a Table cell, from our paper-grid value f₁, the paper's value P, the finest
 grid's f₃ and the larger box's f_B, with the tolerance tol(v) = 2 %·max(|v|, floor) + half a
@@ -38,6 +40,7 @@ from .tables import PAPER_TABLE, TABLE_METRICS, TABLE_ROWS
 PAPER_DX = 0.015
 PAPER_BOX = ((-1.25, 1.5), (-0.5, 0.5))
 TOLERANCE = 0.02
+ORDERS = (0.5, 4.0)  # observed orders p for which the extrapolation is kept
 FLOORS = {"return": 100.0}
 AGENTS = tuple(key for key, _ in TABLE_ROWS if not key.startswith("td3"))
 #: episodes of the study → the paper's Table episode they are compared with
@@ -93,7 +96,8 @@ def convergence_frame(episodes: pd.DataFrame) -> pd.DataFrame:
 
 def richardson(h: tuple[float, ...], f: tuple[float, ...]) -> tuple[float, float]:
     """(f₀, p) from three values on spacings h₁ > h₂ > h₃ of (about) constant ratio;
-    (nan, nan) where the sequence is not monotone and contracting (module docstring)."""
+    (nan, nan) where the sequence is not monotone and contracting, (nan, p) where p is
+    outside :data:`ORDERS` (module docstring)."""
     if len(h) != 3 or len(f) != 3 or not all(map(math.isfinite, f)):
         return math.nan, math.nan
     r = h[0] / h[1]
@@ -103,6 +107,8 @@ def richardson(h: tuple[float, ...], f: tuple[float, ...]) -> tuple[float, float
     if e21 * e32 <= 0 or abs(e32) >= abs(e21):
         return math.nan, math.nan
     p = math.log(e21 / e32) / math.log(r)
+    if not ORDERS[0] <= p <= ORDERS[1]:
+        return math.nan, p
     return f[2] + e32 / (r**p - 1.0), p
 
 

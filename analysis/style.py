@@ -60,6 +60,7 @@ DISTURBANCE_LABELS = {
     "three_pulses": "three pulses",
     "representative": "representative",
     "extreme": "extreme",
+    "extreme_ax3": "extreme ($A_x$ = 3)",
 }
 
 # Axis labels: symbol [unit], nondimensional with U = c = ρ = 1.

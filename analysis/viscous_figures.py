@@ -218,7 +218,7 @@ def draw_convergence(data: RunData, select: Selector, out: Output, stem: str) ->
             Line2D([], [], color=BLACK, marker="o", mfc="none", ls="none", ms=4),
         ]
         handles += marks
-        texts += ["paper", "larger box", r"Richardson ($\Delta x \to 0$)"]
+        texts += ["paper", "larger box", r"Richardson ($\Delta x \to 0$, $0.5 \leq p \leq 4$)"]
         fig.legend(handles, texts, loc="outside upper center", ncols=4)
         return files + save(fig, out, stem)
 

@@ -28,6 +28,12 @@ def test_richardson_declines_non_monotone_or_expanding_sequences(f):
     assert all(math.isnan(v) for v in cv.richardson(H, f))
 
 
+def test_richardson_declines_orders_that_amplify_noise():
+    f = tuple(2.0 - 3.0 * h**0.3 for h in H)
+    f0, p = cv.richardson(H, f)
+    assert math.isnan(f0) and p == pytest.approx(0.3, rel=1e-9)
+
+
 def test_verdicts_follow_the_tolerances():
     # ‖c_L‖₁: tol(v) = 2 %·|v| + 0.0005
     assert cv.verdict(0.247, 0.247, 0.246, math.nan, "cl_l1") == cv.MATCHES
