@@ -22,7 +22,8 @@ last difference several times):
 - ``matches``: |f₁ − P| ≤ tol(P) and converged;
 - ``matches on the paper's grid, not converged``: |f₁ − P| ≤ tol(P), not converged;
 - ``converged but differs``: not matching, converged;
-- ``not converged on the paper's grid``: neither.
+- ``not converged on the paper's grid``: neither;
+- ``matches (no Δx/2 run)`` / ``differs (no Δx/2 run)`` where the finest grid is missing.
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ MATCHES, MATCHES_HERE, CONVERGED, NOT_CONVERGED = (
     "converged but differs",
     "not converged on the paper's grid",
 )
+MATCHES_UNTESTED, DIFFERS_UNTESTED, NO_FINE_GRID = "matches", "differs", " (no Δx/2 run)"
 
 
 def run_solver(run: str | Path) -> dict[str, Any]:
@@ -123,10 +125,13 @@ def verdict(ours: float, paper: float, finest: float, box: float, metric: str) -
     value, ``box``: the larger box's (nan where not run)."""
     if not math.isfinite(ours):
         return ""
-    tol = tolerance(metric, finest if math.isfinite(finest) else ours)
+    match = abs(ours - paper) <= tolerance(metric, paper)
+    if not math.isfinite(finest):
+        return (MATCHES_UNTESTED if match else DIFFERS_UNTESTED) + NO_FINE_GRID
+    tol = tolerance(metric, finest)
     converged = math.isfinite(finest) and abs(ours - finest) <= tol
     converged &= not math.isfinite(box) or abs(ours - box) <= tol
-    if abs(ours - paper) <= tolerance(metric, paper):
+    if match:
         return MATCHES if converged else MATCHES_HERE
     return CONVERGED if converged else NOT_CONVERGED
 

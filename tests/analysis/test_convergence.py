@@ -114,3 +114,8 @@ def test_an_episode_that_ended_early_enters_no_cell(tmp_path):
     rows[1]["run"] = str(d)
     frame = cv.convergence_frame(pd.DataFrame(rows)).set_index("dx")
     assert math.isnan(frame.loc[0.015, "cl_l1"]) and frame.loc[0.0075, "cl_l1"] == 1.2
+
+
+def test_verdict_without_the_finest_grid_says_so():
+    assert cv.verdict(0.247, 0.247, math.nan, math.nan, "cl_l1") == "matches (no Δx/2 run)"
+    assert cv.verdict(0.3, 0.247, math.nan, 0.3, "cl_l1") == "differs (no Δx/2 run)"
