@@ -11,6 +11,7 @@ from sweep.rollouts import evaluate
 
 PAPER_EXTREME_NONE = (-77.2, 1.063)  # return, ‖c_L‖₁
 DX2 = {"dx": 0.0075, "dt": 0.003, "if_taps": 15}
+BIG_BOX = {"dx": 0.015, "dt": 0.00375, "xlim": (-2.0, 2.5), "ylim": (-1.0, 1.0)}  # conf/grid
 
 
 def _params(ps, normalisation="authors_code"):
@@ -46,6 +47,16 @@ def test_extreme_ax3_on_half_the_grid_gives_the_paper_no_control_numbers():
     r = no_control("R7", DX2)
     assert abs(r["cl_l1"] - PAPER_EXTREME_NONE[1]) < 0.01 * PAPER_EXTREME_NONE[1]
     assert abs(r["return"] - PAPER_EXTREME_NONE[0]) < 1.0
+
+
+@pytest.mark.slow
+def test_extreme_ax3_on_the_larger_box_gives_the_paper_no_control_numbers():
+    """A_x = 3 on [−2, 2.5] × [−1, 1] at the paper's Δx: 1.0684 / −78.07 (+0.5 %), while
+    A_x = 2 stays 15 % above the paper there (1.2273)."""
+    r = no_control("R7", BIG_BOX)
+    assert abs(r["cl_l1"] - PAPER_EXTREME_NONE[1]) < 0.01 * PAPER_EXTREME_NONE[1]
+    assert abs(r["return"] - PAPER_EXTREME_NONE[0]) < 1.5
+    assert no_control("R0", BIG_BOX)["cl_l1"] > 1.14 * PAPER_EXTREME_NONE[1]
 
 
 # The Table's ‖α̈‖₁ of the representative P-control cells, and our τΣ_k|α̈_k| on the paper
