@@ -10,7 +10,7 @@ the differences e₂₁ = f₂ − f₁ and e₃₂ = f₃ − f₂ give, where 
 contracting (e₂₁e₃₂ > 0, |e₃₂| < |e₂₁|), the observed order p = ln(e₂₁/e₃₂)/ln r and the
 Richardson extrapolation f₀ = f₃ + e₃₂/(rᵖ − 1), kept where 0.5 ≤ p ≤ 4 (below, 1/(rᵖ − 1) > 5.8
 amplifies the last difference into noise; above, the differences are round-off or
-cancellation); elsewhere no extrapolation is made.
+cancellation) and, for the norms, where f₀ ≥ 0; elsewhere no extrapolation is made.
 
 Verdict of a Table cell, from our paper-grid value f₁, the paper's value P, the finest
 grid's f₃ and the larger box's f_B, with the tolerance tol(v) = 2 %·max(|v|, floor) + half a
@@ -42,6 +42,7 @@ PAPER_DX = 0.015
 PAPER_BOX = ((-1.25, 1.5), (-0.5, 0.5))
 TOLERANCE = 0.02
 ORDERS = (0.5, 4.0)  # observed orders p for which the extrapolation is kept
+NORMS = ("cl_l1", "alpha_ddot_l1")  # metrics that cannot be negative
 FLOORS = {"return": 100.0}
 AGENTS = tuple(key for key, _ in TABLE_ROWS if not key.startswith("td3"))
 #: episodes of the study → the paper's Table episode they are compared with
@@ -149,6 +150,8 @@ def convergence_table(frame: pd.DataFrame) -> pd.DataFrame:
         for metric in TABLE_METRICS:
             values = tuple(float(small[metric].get(h, math.nan)) for h in grids)
             f0, p = richardson(tuple(grids), values) if len(grids) == 3 else (math.nan,) * 2
+            if metric in NORMS and f0 < 0:  # a norm cannot be negative: not asymptotic
+                f0 = math.nan
             ours = float(small[metric].get(PAPER_DX, math.nan))
             finest = values[-1] if values else math.nan
             box = float(big[metric].iloc[0]) if len(big) else math.nan
