@@ -52,7 +52,7 @@ def test_convergence_table_from_run_folders(run_data):
     frame = cv.convergence_frame(select(run_data.episodes, "convergence"))
     assert sorted(frame["dx"].unique()) == pytest.approx(sorted(H))
     assert frame["big_box"].sum() == 10  # 5 controllers × 2 episodes
-    table = cv.convergence_table(frame).set_index(["episode", "agent", "metric"])
+    table = cv.convergence_table(frame).set_index(["episode", "agent", "metric"]).sort_index()
     # fixture: f(Δx) = v·(1 + 4(Δx − 0.015)), linear: f₀ = 0.94 v, p = 1
     for (episode, agent, metric), row in table.iterrows():
         v = row["dx=0.015"]
