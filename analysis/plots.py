@@ -21,14 +21,14 @@ import matplotlib
 
 matplotlib.use("Agg")  # files only; never a display
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from numpy.typing import ArrayLike  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.axes import Axes
+from numpy.typing import ArrayLike
 
-from . import jones  # noqa: E402
-from .style import BLACK, LABELS, RED  # noqa: E402
+from . import jones
+from .style import BLACK, LABELS, RED
 
 VORTICITY_LEVELS = (-200.0, -15.0, -9.0, -3.0, 3.0, 9.0, 15.0, 200.0)
 """The paper's vorticity contour levels."""

@@ -18,9 +18,9 @@ import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from sweep.envs import make_env  # noqa: E402
+from sweep.envs import make_env
 
 
 def episode(env, seed: int) -> tuple[float, int]:

@@ -18,9 +18,9 @@ from collections import deque
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from sweep.envs import make_env  # noqa: E402
+from sweep.envs import make_env
 
 
 def env_steps_per_s(steps: int, via_gym_make: bool = False) -> float:

@@ -99,6 +99,7 @@ class FidelityConf:
     smooth_amplitude: str = "n"
     wake_input: str = "zoh"
     pressure_factor: str = "paper"
+    wake_c: str = "exact"
     viscous_sensors: list[float] = field(default_factory=list)
 
 

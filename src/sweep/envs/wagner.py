@@ -33,8 +33,9 @@ from sweep.envs.pomdp import FIDELITIES, check_action
 class WagnerEnvParams:
     """Every constant of the classical POMDP (defaults: the paper's, docs/model.md §2).
 
-    ``wake_input`` and ``pressure_factor`` are the model's fidelity switches (docs/model.md
-    §7); ``None`` takes them from ``fidelity``.
+    ``wake_input``, ``pressure_factor`` and ``wake_c`` (Jones' exact Ĉ₁ = 0.216015 or the
+    authors' rounded 0.2161) are the model's fidelity switches (docs/model.md §7); ``None``
+    takes them from ``fidelity``.
     """
 
     fidelity: str = "paper"
@@ -46,6 +47,7 @@ class WagnerEnvParams:
     pivot: float = 0.0
     wake_input: str | None = None
     pressure_factor: str | None = None
+    wake_c: str | None = None
 
     def __post_init__(self) -> None:
         check_choice("fidelity", self.fidelity, FIDELITIES)
@@ -59,6 +61,8 @@ class WagnerEnvParams:
             object.__setattr__(self, "wake_input", "held" if code else "zoh")
         if self.pressure_factor is None:
             object.__setattr__(self, "pressure_factor", "authors_code" if code else "paper")
+        if self.wake_c is None:
+            object.__setattr__(self, "wake_c", "authors_code" if code else "exact")
 
     def model_params(self) -> WagnerParams:
         return WagnerParams(
@@ -66,6 +70,7 @@ class WagnerEnvParams:
             pivot=self.pivot,
             wake_input=str(self.wake_input),
             pressure_factor=str(self.pressure_factor),
+            wake_c=str(self.wake_c),
         )
 
 

@@ -180,7 +180,7 @@ def run_population(
     return [r.run.status() for r in runs]
 
 
-def _train(cfgs, runs, todo, template, device, eng) -> None:
+def _train(cfgs, runs, todo, template, device, eng) -> None:  # noqa: C901 (one lockstep loop)
     cfgs = [cfgs[i] for i in todo]
     runs = [runs[i] for i in todo]
     P = len(cfgs)

@@ -25,6 +25,7 @@ shapes (and with them the floating-point order) do not depend on who trains.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,7 +54,7 @@ class TD3Settings:
 
 def new_layers(n: int, sizes: list[int], device, requires_grad: bool) -> Layers:
     layers = []
-    for d_in, d_out in zip(sizes[:-1], sizes[1:], strict=True):
+    for d_in, d_out in itertools.pairwise(sizes):
         w = torch.zeros(n, d_in, d_out, device=device, requires_grad=requires_grad)
         b = torch.zeros(n, 1, d_out, device=device, requires_grad=requires_grad)
         layers.append((w, b))
