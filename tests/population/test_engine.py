@@ -20,7 +20,7 @@ from sweep.population.engine import EngineConf, run_population
 
 register()
 ENGINE = EngineConf(threads=1)
-FAST = ("agent.td3.net_arch=[32,32]", "agent.td3.batch_size=32", "progress=off")
+FAST = ("agent.policy_kwargs.net_arch=[32,32]", "agent.batch_size=32", "progress=off")
 
 
 def cfg(seed, *extra):

@@ -26,8 +26,8 @@ def test_wagner_curves_smoke_sweep_in_populations(runs):
         f"runs_dir={runs}",
         f"engine.max_population={P}",
         "hydra.launcher.threads=1",
-        "agent.td3.net_arch=[32,32]",
-        "agent.td3.batch_size=32",
+        "agent.policy_kwargs.net_arch=[32,32]",
+        "agent.batch_size=32",
         "progress=off",
         timeout=1800,
     )
@@ -64,8 +64,8 @@ def test_one_submitit_job_per_population(runs):
         f"runs_dir={runs}",
         "engine.max_population=2",
         "hydra.launcher.threads=1",
-        "agent.td3.net_arch=[32,32]",
-        "agent.td3.batch_size=32",
+        "agent.policy_kwargs.net_arch=[32,32]",
+        "agent.batch_size=32",
         "progress=off",
         timeout=1800,
     )

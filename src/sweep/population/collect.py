@@ -58,7 +58,8 @@ class WagnerMembers:
             name, memory, kw = split_spec(spec)
             if name != "wagner":
                 raise ValueError(f"the batched population env is Wagner's, not {name!r}")
-            dist, obs_set = build_parts(name, kw.pop("disturbance"), kw.pop("obs"), **kw)
+            parts = kw.pop("disturbance", None), kw.pop("obs", None)
+            dist, obs_set = build_parts(name, *parts, **kw)
             params = WagnerEnvParams(**{**kw, "terminate_on_lift": True})
             self.params.append(params)
             self.memory.append(memory)
