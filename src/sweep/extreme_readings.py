@@ -122,15 +122,17 @@ def no_control(name: str, solver: dict[str, Any] | None = None) -> dict[str, Any
     from sweep.envs import make_disturbance, make_env
 
     _, forcing, ps = READINGS[name]
-    box = {k: tuple(v) for k, v in (solver or {}).items() if k in ("xlim", "ylim")}
+    box: dict[str, Any] = {k: tuple(v) for k, v in (solver or {}).items() if k in ("xlim", "ylim")}
     dist = make_disturbance("custom", "viscous", forcing=forcing, pulses=ps, **box)
     env = make_env("viscous", disturbance=dist, terminate_on_lift=False, solver=dict(solver or {}))
+    tau = env.unwrapped.params.tau  # type: ignore[attr-defined]
     env.reset(seed=0)
-    ret, cl, n, done, info = 0.0, 0.0, 0, False, {}
+    ret, cl, n, done = 0.0, 0.0, 0, False
+    info: dict[str, Any] = {}
     while not done:
         _, r, term, trunc, info = env.step(np.zeros(1))
-        ret += r
-        cl += env.params.tau * abs(info["c_L"])
+        ret += float(r)
+        cl += tau * abs(info["c_L"])
         n += 1
         done = term or trunc
     return {"return": ret, "cl_l1": cl, "length": n, "diverged": "diverged" in info}

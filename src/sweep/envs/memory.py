@@ -32,7 +32,7 @@ class MemoryWrapper(gym.ObservationWrapper):
         self.observation_space = gym.spaces.Box(
             np.tile(space.low, self.memory),
             np.tile(space.high, self.memory),
-            dtype=space.dtype,  # type: ignore[arg-type]
+            dtype=space.dtype,
         )
         self._stack = np.zeros(self.frame * self.memory, dtype=space.dtype)
 

@@ -44,7 +44,7 @@ import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -208,7 +208,7 @@ class ViscousEnv(gym.Env):
     """Gymnasium env of the viscous POMDP (module docstring); kwargs as
     :class:`ViscousEnvParams`."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
+    metadata = {"render_modes": []}  # noqa: RUF012 (gymnasium declares it per instance)
 
     def __init__(
         self,

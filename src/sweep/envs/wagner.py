@@ -16,7 +16,7 @@ from one product [x_k, u_k] @ M — one code path for B = 1 and B = 1000.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -155,7 +155,7 @@ class WagnerEnv(gym.Env):
     instant whose lift the new observation carries).
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
+    metadata = {"render_modes": []}  # noqa: RUF012 (gymnasium declares it per instance)
 
     def __init__(
         self,

@@ -98,7 +98,7 @@ class WagnerMembers:
             for r in runs:
                 obs_all[r.sel] = r.stack
                 greedy |= bool((r.alive & (r.t >= r.starts)).any())
-            pi = policy(obs_all) if greedy else None
+            pi = policy(obs_all) if greedy and policy is not None else None
             for r in runs:
                 if r.alive.any():
                     r.step(None if pi is None else pi[r.sel, 0])

@@ -13,7 +13,7 @@ weights are (out, in), stored here transposed as (in, out).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import torch
 
@@ -53,7 +53,8 @@ def load_member(learner: PopulationTD3, p: int, policy_state: dict[str, torch.Te
 
 def member_policy_state(learner: PopulationTD3, p: int) -> dict[str, torch.Tensor]:
     """Member p's networks as an SB3 TD3 policy state dict."""
-    P, out = learner.P, {}
+    P = learner.P
+    out: dict[str, torch.Tensor] = {}
     _get(learner.actor, p, _names("actor"), out)
     _get(learner.actor_target, p, _names("actor_target"), out)
     for q in (0, 1):
@@ -103,7 +104,9 @@ def restore_member(learner: PopulationTD3, p: int, path) -> dict[str, Any]:
     """Load member p from an SB3 TD3 zip (weights, Adam, counts); returns SB3's data dict."""
     from stable_baselines3.common.save_util import load_from_zip_file
 
-    data, params, _ = load_from_zip_file(path, device="cpu")
+    loaded, tensors, _ = load_from_zip_file(path, device="cpu")
+    data: dict[str, Any] = loaded or {}
+    params = cast(dict[str, Any], tensors)  # state dicts by name (SB3 types them loosely)
     load_member(learner, p, params["policy"])
     learner.n_updates[p] = int(data.get("_n_updates", 0))
     for name, critic in (("actor.optimizer", False), ("critic.optimizer", True)):

@@ -88,6 +88,7 @@ class PopulationTrainer:
         n = len(ro.rows["obs"]) + (1 if ro.stopped else 0)
         self.timing.env_steps += n
         self.timing.policy_env_steps += max(0, min(n, sch.num_timesteps - sch.learning_starts))
+        events: list[tuple[int, int, tuple[str, int | None]]]
         events = [(s, 1, ("checkpoint", k)) for s, k in ro.checkpoints]
         if ro.episode_end is not None:
             events.append((ro.episode_end, 0, ("episode", None)))
@@ -123,7 +124,7 @@ class PopulationTrainer:
         idx = np.zeros((self.P, n), dtype=np.int64)
         noise = np.zeros((self.P, n, a_dim), dtype=np.float32)
         for m in np.flatnonzero(train):
-            idx[m], noise[m] = self._draw(m, n, a_dim)
+            idx[m], noise[m] = self._draw(int(m), n, a_dim)
         eps = torch.from_numpy(noise).to(self.learner.device, non_blocking=True)
         self.learner.update(self.buffer.sample(idx), eps, train)
         for m in np.flatnonzero(train):
