@@ -32,6 +32,26 @@ from .plate import advance
 RUNAWAY = 2.0
 
 
+def kinematic_cause(kin: float, alpha_dot: float, limit: float) -> str:
+    """Message of a blow-up by the free stream and the frame rotation alone."""
+    return (
+        f"CFL number {kin:.3g} of the free stream and the pitch rate α̇ = {alpha_dot:.3g} "
+        f"at the box corners beyond the integrator's limit {limit:.3g}"
+    )
+
+
+def runaway_cause(cfl: float, limit: float) -> str:
+    """Message of a blow-up by the flow velocity (cfl: the CFL number, already times Δt)."""
+    return (
+        f"CFL number {cfl:.3g} of the flow velocity beyond {RUNAWAY:g}× the "
+        f"integrator's limit {limit:.3g} (the solution is running away)"
+    )
+
+
+TRACTION_CAUSE = "non-finite surface traction (the solution blew up)"
+LOADS_CAUSE = "non-finite loads"
+
+
 class SolverDiverged(RuntimeError):
     """The solution became non-finite or the CFL number passed the integrator's limit."""
 
@@ -180,23 +200,15 @@ class PlateSolver:
         a1, ad1 = advance(state.alpha, state.alpha_dot, alpha_ddot, h)
         kin = max(self.kinematic_cfl(state.alpha, state.alpha_dot), self.kinematic_cfl(a1, ad1))
         if kin > self.cfl_limit:
-            raise SolverDiverged(
-                state.t,
-                f"CFL number {kin:.3g} of the free stream and the pitch rate α̇ = {ad1:.3g} "
-                f"at the box corners beyond the integrator's limit {self.cfl_limit:.3g}",
-            )
+            raise SolverDiverged(state.t, kinematic_cause(kin, ad1, self.cfl_limit))
         if cfl * h > RUNAWAY * self.cfl_limit:
-            raise SolverDiverged(
-                state.t,
-                f"CFL number {cfl * h:.3g} of the flow velocity beyond {RUNAWAY:g}× the "
-                f"integrator's limit {self.cfl_limit:.3g} (the solution is running away)",
-            )
+            raise SolverDiverged(state.t, runaway_cause(cfl * h, self.cfl_limit))
         if not np.all(np.isfinite(z)):
-            raise SolverDiverged(t1, "non-finite surface traction (the solution blew up)")
+            raise SolverDiverged(t1, TRACTION_CAUSE)
         z = _frozen(z)
         c_l, c_d, c_m = loads.force_coefficients(z, self.xhat, self.ds, a1)
         if not math.isfinite(c_l + c_d + c_m):
-            raise SolverDiverged(t1, "non-finite loads")
+            raise SolverDiverged(t1, LOADS_CAUSE)
         new = FlowState(t1, a1, ad1, _frozen(omega), _frozen(psi))
         out = StepOutput(t1, a1, ad1, c_l, c_d, c_m, self.xhat, z, self.ds, cfl * h)
         return new, out
