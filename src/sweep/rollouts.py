@@ -53,13 +53,19 @@ def evaluate(
 ) -> tuple[list[dict[str, Any]], list[dict[str, np.ndarray]]]:
     """Records of each episode and the time series of the first ``series`` episodes.
 
-    ``batched=None`` batches the Wagner env (all episodes in one array) and runs other envs
-    sequentially; ``batched=False`` forces gymnasium rollouts (the reference path).
+    ``batched=None`` batches the Wagner env (all episodes in one array) and the viscous env
+    with ``backend="torch"`` in the spec (``sweep.viscous_evaluation``: B flows per solver
+    call) and runs the others sequentially; ``batched=False`` forces gymnasium rollouts
+    (the reference path).
     """
     seeds = [int(s) for s in seeds]
     name = split_spec(spec)[0]
     if batched is None:
-        batched = name == "wagner"
+        batched = name == "wagner" or spec.get("backend", "numpy") == "torch"
+    if batched and name == "viscous":
+        from sweep.viscous_evaluation import evaluate_viscous_batched  # noqa: PLC0415 (torch)
+
+        return evaluate_viscous_batched(controller, spec, seeds, terminate_on_lift, series)
     if batched:
         return evaluate_batched(controller, spec, seeds, terminate_on_lift, series)
     return evaluate_sequential(controller, spec, seeds, terminate_on_lift, series)

@@ -62,6 +62,7 @@ from sweep.flow import FlowState, PlateSolver, SolverDiverged, SolverParams, Ste
 log = logging.getLogger(__name__)
 
 DEFAULT_VORTICITY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
+BACKENDS = ("numpy", "torch")
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,11 @@ class ViscousEnvParams:
     x̂ (None: 30–70 % chord for ``fidelity="paper"``, 20–80 % for ``"authors_code"``).
     ``forcing``: ``"authors_code"`` (default in both fidelities: it reproduces the Table)
     or ``"paper_text"``. ``pulse_ranges``: overrides of :class:`PulseRanges`; ``pulses``:
-    the explicit pulses of ``disturbance="custom"``.
+    the explicit pulses of ``disturbance="custom"``. ``backend``: the solver of batched
+    runs (``"numpy"``: :class:`PlateSolver` one flow at a time, the default; ``"torch"``:
+    :class:`sweep.flow.batched.BatchedPlateSolver`, many flows per call, used by the vector
+    env and batched evaluation) with its ``device`` and field ``dtype``; a single
+    ``ViscousEnv`` always runs ``PlateSolver``.
     """
 
     disturbance: str = "two_pulses"
@@ -97,9 +102,14 @@ class ViscousEnvParams:
     record_history: bool = False
     record_vorticity: bool = False
     vorticity_times: tuple[float, ...] = DEFAULT_VORTICITY_TIMES
+    backend: str = "numpy"
+    device: str = "cpu"
+    dtype: str = "float64"
 
     def __post_init__(self) -> None:
         check_choice("fidelity", self.fidelity, FIDELITIES)
+        check_choice("backend", self.backend, BACKENDS)
+        check_choice("dtype", self.dtype, ("float64", "float32"))
         check_choice("forcing", self.forcing, FORCINGS)
         check_choice("disturbance for env=viscous", self.disturbance, VISCOUS_DISTURBANCES)
         check_positive_int("n_steps", self.n_steps, 1)
