@@ -41,8 +41,8 @@ from sweep.envs.viscous import (
     ViscousEnvParams,
     VorticityRecorder,
     reward,
-    violations,
     shared_solver,
+    violations,
 )
 from sweep.flow import FlowState, SolverParams
 from sweep.flow.batched import BatchedPlateSolver, BatchPulses
@@ -129,8 +129,7 @@ class ViscousBatch:
             cols = [out.t, out.c_L, out.c_D, out.c_M, out.alpha, out.alpha_dot]
             subs.append(torch.cat([torch.stack(cols, dim=1), dp], dim=1))
         if not active.all():
-            keep = torch.as_tensor(~active, device=solver.device)
-            state = _merge(state, start, keep)
+            state = solver.merge(state, start, ~active)
         self.state = state
         host = torch.stack(subs).cpu().numpy()  # (substeps, B, 6 + n_sensors)
         failed = state.failed.cpu().numpy() & active
@@ -195,20 +194,6 @@ class ViscousBatch:
         if terminated:
             log.debug("episode ended at t = %.3f: %s", t, ", ".join(broken))
         return info, r, terminated, truncated
-
-
-def _merge(new, old, keep: torch.Tensor):
-    """``new`` with the members where ``keep`` is True taken from ``old``."""
-    from dataclasses import replace  # noqa: PLC0415
-
-    fields = {}
-    for name in ("t", "alpha", "alpha_dot", "omega", "psi", "failed", "fail_code", "fail_t",
-                 "fail_value"):  # fmt: skip
-        a, b = getattr(new, name), getattr(old, name)
-        k = keep.reshape(-1, *([1] * (a.ndim - 1)))
-        fields[name] = torch.where(k, b, a)
-    clock = np.where(keep.cpu().numpy(), old.clock, new.clock)
-    return replace(new, clock=clock, **fields)
 
 
 class ViscousVectorEnv(VectorEnv):

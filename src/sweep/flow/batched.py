@@ -217,6 +217,15 @@ class BatchedPlateSolver:
         clock[np.asarray(members)] = float(flow.t)
         return replace(state, clock=clock, **new)
 
+    def merge(self, new: BatchState, old: BatchState, keep: np.ndarray) -> BatchState:
+        """``new`` with the members where ``keep`` (host bool (B,)) is True taken from ``old``."""
+        k = torch.as_tensor(np.asarray(keep, dtype=bool), device=self.device)
+        fields = {}
+        for name in _MEMBER_FIELDS:
+            a, b = getattr(new, name), getattr(old, name)
+            fields[name] = torch.where(k.reshape(-1, *([1] * (a.ndim - 1))), b, a)
+        return replace(new, clock=np.where(keep, old.clock, new.clock), **fields)
+
     def member(self, state: BatchState, b: int) -> FlowState:
         """Member b as a scalar ``FlowState`` (host copies, the field dtype of the batch)."""
         return FlowState(
