@@ -11,6 +11,13 @@ midchord, nose-up positive), and optional vorticity snapshots (``.npz`` with x, 
 α̈ = 0 before t0). Write ``--pulse=…`` with "=" (the values start with a minus sign).
 The validation runs of the issue: ``--alpha 10 --t-end 0.9`` (paper box), add
 ``--xlim -2.5 3 --ylim -1 1`` (box 2×) or ``--dx 0.0075 --dt 0.003 --if-taps 15`` (Δx/2).
+
+``--batch B`` runs B copies, copy b with α̈ + b·``--stagger`` (copy 0 is the run above), and
+writes the columns ``t,member,c_L,c_D,c_M`` (snapshots ``omega_t<t>_m<b>.npz``);
+``--backend torch`` advances them together with ``sweep.flow.batched`` (``--device``,
+``--dtype``), ``numpy`` one after the other with ``PlateSolver``. A copy that blows up
+is reported on stderr and its rows are NaN from then on (exit status 1). The wall time
+per flow-step is printed on stderr.
 """
 
 from __future__ import annotations
@@ -19,13 +26,14 @@ import argparse
 import csv
 import math
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
 from .forcing import NORMALISATIONS, PulseParams
 from .params import SolverParams
-from .solver import PlateSolver
+from .solver import PlateSolver, SolverDiverged
 
 
 def parse_schedule(text: str | None) -> list[tuple[float, float]]:
@@ -71,7 +79,59 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--snapshots", default=None, help="comma-separated times for ω snapshots")
     p.add_argument("--snapshot-dir", type=Path, default=None)
     p.add_argument("--cache-dir", type=Path, default=None)
+    p.add_argument("--backend", default="numpy", choices=["numpy", "torch"])
+    p.add_argument("--batch", type=int, default=1, help="copies with staggered α̈")
+    p.add_argument("--stagger", type=float, default=0.5, help="α̈ offset between copies")
+    p.add_argument("--device", default="cpu", help="torch backend: cpu, cuda, …")
+    p.add_argument("--dtype", default="float64", choices=["float64", "float32"])
     return p
+
+
+def run_copies(args, solver, state, pulses, schedule, n_steps, snaps, snap_dir):
+    """Rows (t, member, c_L, c_D, c_M) of ``--batch`` copies, the failures by member and the
+    wall time of the steps."""
+    h, nb = solver.params.dt, args.batch
+    rows, failures = [], {}
+    if args.backend == "torch":
+        import torch  # noqa: PLC0415 (only this backend needs it)
+
+        from .batched import BatchedPlateSolver  # noqa: PLC0415
+
+        torch.set_num_threads(1)
+        bs = BatchedPlateSolver(solver, device=args.device, dtype=args.dtype)
+        batch = bs.states([state] * nb)
+        start = time.perf_counter()
+        for _ in range(n_steps):
+            add = [schedule_value(schedule, batch.clock[0]) + b * args.stagger for b in range(nb)]
+            batch, out = bs.step(batch, add, [pulses] * nb)
+            loads = torch.stack([out.t, out.c_L, out.c_D, out.c_M], 1).cpu().numpy()
+            rows += [(lo[0], b, *lo[1:]) for b, lo in enumerate(loads)]
+            while snaps and batch.clock[0] >= snaps[0] - 0.5 * h:
+                for b in range(nb):
+                    x, y, omega = bs.vorticity(batch, b)
+                    save_snapshot(snap_dir, snaps[0], b, x, y, omega, float(batch.t[b]))
+                snaps.pop(0)
+        return rows, bs.failures(batch), time.perf_counter() - start
+    start = time.perf_counter()
+    for b in range(nb):
+        s, left = state, list(snaps)
+        for _ in range(n_steps):
+            try:
+                s, out = solver.step(s, schedule_value(schedule, s.t) + b * args.stagger, pulses)
+            except SolverDiverged as exc:
+                failures[b] = exc
+                break
+            rows.append((out.t, b, out.c_L, out.c_D, out.c_M))
+            while left and s.t >= left[0] - 0.5 * h:
+                save_snapshot(snap_dir, left[0], b, *solver.vorticity(s), s.t)
+                left.pop(0)
+    wall = time.perf_counter() - start
+    return sorted(rows, key=lambda r: (round(r[0] / h), r[1])), failures, wall
+
+
+def save_snapshot(snap_dir: Path, t: float, member: int, x, y, omega, t_state: float) -> None:
+    snap_dir.mkdir(parents=True, exist_ok=True)
+    np.savez(snap_dir / f"omega_t{t:.4f}_m{member}.npz", x=x, y=y, omega=omega, t=t_state)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -104,6 +164,26 @@ def main(argv: list[str] | None = None) -> int:
         state = solver.initial_state(alpha=math.radians(args.alpha))
     n_steps = math.ceil(args.t_end / params.dt - 1e-9)
     args.out.parent.mkdir(parents=True, exist_ok=True)
+    if args.batch > 1 or args.backend == "torch":
+        if args.batch < 1:
+            raise SystemExit("--batch must be ≥ 1")
+        rows, failures, wall = run_copies(
+            args, solver, state, pulses, schedule, n_steps, snaps, snap_dir
+        )
+        with open(args.out, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(["t", "member", "c_L", "c_D", "c_M"])
+            for t, b, *loads in rows:
+                writer.writerow([f"{t:.6f}", b] + [f"{v:.10g}" for v in loads])
+        for b, exc in sorted(failures.items()):
+            print(f"copy {b}: {exc}", file=sys.stderr)
+        per = 1e3 * wall / (n_steps * args.batch)
+        print(
+            f"wrote {n_steps} steps × {args.batch} copies ({args.backend}) to {args.out}: "
+            f"{per:.3f} ms per flow-step",
+            file=sys.stderr,
+        )
+        return 1 if failures else 0
     with open(args.out, "w", newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(["t", "c_L", "c_D", "c_M"])
