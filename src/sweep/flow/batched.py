@@ -143,7 +143,7 @@ class BatchedPlateSolver:
         self.xhat = torch.as_tensor(self.xhat_np, device=dev)
         self.poisson = LGFConvolutionT(ops.poisson, dt, dev, self.kernels)
         self.heat = HeatT(ops.half.taps, dt, dev, self.kernels)
-        self.advection = AdvectionT(g, dt, dev)
+        self.advection = AdvectionT(g, dt, dev, self.kernels)
         self.forcing = PulseSourceT(g, dt, dev)
         self.win = ops.window.slices
         self.wshape = (ops.window.ni, ops.window.nj)
@@ -321,17 +321,17 @@ class BatchedPlateSolver:
         r, cfl = explicit(state.omega, state.psi, 0.0, True)
         both = self.heat(torch.cat([state.omega, r]))
         a1, w1 = both[:b], both[b:]
-        y2, psi2, g1 = project(a1 + (h * A11) * w1, C_TILDE[0], "H")
+        y2, psi2, g1 = project(torch.add(a1, w1, alpha=h * A11), C_TILDE[0], "H")
         add_force(w1, g1, "H", 1.0 / (h * A11))
         r, _ = explicit(y2, psi2, C_TILDE[0])
-        q = a1 + (h * A21) * w1 + (h * A22) * r
-        p = a1 + (h * A31) * w1 + (h * A32) * r
+        q = torch.add(a1, w1, alpha=h * A21).add_(r, alpha=h * A22)
+        p = torch.add(a1, w1, alpha=h * A31).add_(r, alpha=h * A32)
         both = self.heat(torch.cat([q, p]))
         ystar, p = both[:b], both[b:]
         y3, psi3, g2 = project(ystar, C_TILDE[1], "H")
         add_force(p, g2, "H", A32 / A22)
         r, _ = explicit(y3, psi3, C_TILDE[1])
-        p += (h * A33) * r
+        p.add_(r, alpha=h * A33)
         omega, psi, g3 = project(p, C_TILDE[2], "0")
         z = (g3 / (h * A33)).to(f64)
 

@@ -28,6 +28,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from . import jit
 from .forcing import SKIP_SIGMAS, PulseParams
 from .grid import Grid
 from .poisson import LGFConvolution
@@ -90,14 +91,36 @@ class HeatT:
 
 
 class AdvectionT:
-    """N(ω, ψ; α, α̇) and the CFL number per member (``advection.Advection``, numpy path)."""
+    """N(ω, ψ; α, α̇) and the CFL number per member (``advection.Advection``): torch ops
+    (its numpy path) or, with ``kernels="scipy"`` and numba installed, its fused numba loop
+    ``jit.advect`` member by member on the CPU tensors' memory."""
 
-    def __init__(self, grid: Grid, dtype: torch.dtype, device):
+    def __init__(self, grid: Grid, dtype: torch.dtype, device, kernels: str = "torch"):
         self.inv2dx = 0.5 / grid.dx
         self.invdx = 1.0 / grid.dx
         self.y_mid = torch.as_tensor(grid.y[1:-1], device=device).reshape(1, 1, -1)
         self.x_mid = torch.as_tensor(grid.x[1:-1], device=device).reshape(1, -1, 1)
         self.dtype = dtype
+        self.use_jit = kernels == "scipy" and jit.HAVE_NUMBA
+        if self.use_jit:
+            jit.warm_up()
+            npdt = np.float32 if dtype == torch.float32 else np.float64
+            self.xs, self.ys = grid.x.astype(npdt), grid.y.astype(npdt)
+            self.ux = np.zeros((grid.nx - 1, grid.ny), npdt)
+            self.vy = np.zeros((grid.nx, grid.ny - 1), npdt)
+
+    def _jit(self, omega, psi, alpha, alpha_dot, want_cfl):
+        w, p = omega.numpy(), psi.numpy()
+        out = np.empty_like(w)
+        a = alpha.numpy()
+        ca, sa, ad = np.cos(a), np.sin(a), alpha_dot.numpy()
+        cfl = np.zeros(w.shape[0])
+        for b in range(w.shape[0]):
+            cfl[b] = jit.advect(
+                w[b], p[b], ca[b], sa[b], ad[b], self.xs, self.ys, self.inv2dx, self.invdx,
+                self.ux, self.vy, out[b], want_cfl,
+            )  # fmt: skip
+        return torch.from_numpy(out), (torch.from_numpy(cfl) if want_cfl else None)
 
     def __call__(
         self,
@@ -108,6 +131,8 @@ class AdvectionT:
         want_cfl: bool = False,
     ) -> tuple[torch.Tensor, torch.Tensor | None]:
         """(N with a zero outer ring, max(|û_x| + |û_y|)/Δx per member if asked, else None)."""
+        if self.use_jit:
+            return self._jit(omega, psi, alpha, alpha_dot, want_cfl)
         dt = self.dtype
         a = alpha.reshape(-1, 1, 1)
         ad = alpha_dot.reshape(-1, 1, 1)
