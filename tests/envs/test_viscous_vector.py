@@ -115,6 +115,15 @@ def test_vector_env_conventions():
     env.close()
 
 
+def test_make_vec_gives_the_vector_env():
+    env = gym.make_vec(
+        "sweep/Viscous-v0", num_envs=2, vectorization_mode="vector_entry_point", n_steps=1
+    )
+    assert isinstance(env.unwrapped, ViscousVectorEnv) and env.unwrapped.memory == 4
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (2, 12)
+
+
 def test_backend_and_dtype_are_checked():
     with pytest.raises(ConfigError, match="unknown backend"):
         make_env("viscous", backend="jax")

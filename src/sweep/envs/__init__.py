@@ -4,7 +4,9 @@ observation set + reward + termination; memory is a wrapper.
 ``make_env(env="wagner", memory=2, **kwargs)`` builds one; gymnasium ids
 ``sweep/Wagner-v0`` (kwargs as :class:`WagnerEnvParams`, plus ``memory``) and
 ``sweep/Viscous-v0`` (kwargs as :class:`sweep.envs.viscous.ViscousEnvParams`, plus
-``memory``, default 4).
+``memory``, default 4). ``gymnasium.make_vec("sweep/Viscous-v0", num_envs=B,
+vectorization_mode="vector_entry_point", **kwargs)`` gives the batched
+:class:`sweep.envs.viscous_vector.ViscousVectorEnv` (torch; memory 4 by default).
 """
 
 from __future__ import annotations
@@ -39,11 +41,20 @@ def _viscous_entry(memory: int = 4, **kwargs) -> gym.Env:
     return make_env("viscous", memory=memory, **kwargs)
 
 
+def _viscous_vector_entry(num_envs: int, memory: int = 4, **kwargs):
+    from sweep.envs.viscous_vector import ViscousVectorEnv  # noqa: PLC0415 (torch)
+
+    return ViscousVectorEnv(num_envs, memory=memory, **kwargs)
+
+
 if "sweep/Wagner-v0" not in gym.registry:
     gym.register("sweep/Wagner-v0", entry_point="sweep.envs:_wagner_entry", max_episode_steps=None)
 if "sweep/Viscous-v0" not in gym.registry:
     gym.register(
-        "sweep/Viscous-v0", entry_point="sweep.envs:_viscous_entry", max_episode_steps=None
+        "sweep/Viscous-v0",
+        entry_point="sweep.envs:_viscous_entry",
+        vector_entry_point="sweep.envs:_viscous_vector_entry",
+        max_episode_steps=None,
     )
 
 __all__ = ["MemoryWrapper", "WagnerEnv", "WagnerEnvParams", "make_env"]

@@ -7,7 +7,7 @@ factor for the viscous term (``integrating_factor``), the 2nd-order IF-HERK inte
 (``ifherk``), Roma/Yang DDFs (``ddf``) and 48 plate points (``plate``), the Schur complement
 of the no-slip constraint planned once (``operators``), body-frame advection
 (``advection``), pulsed point forcing (``forcing``), loads (``loads``), disk cache
-(``cache``). numpy/scipy only. Units: U = c = ρ = 1; α positive nose-up (clockwise), lift
+(``cache``). numpy/scipy only (torch in ``batched``, ``batched_kernels``). Units: U = c = ρ = 1; α positive nose-up (clockwise), lift
 positive up, free stream (1, 0) in the wind tunnel.
 
 API for the environment
@@ -53,7 +53,18 @@ uses the raw traction).
 ``SolverDiverged(RuntimeError)`` with ``.t`` and ``.cause``: raised when the CFL number
 passes the integrator's limit (|α̇| well beyond 1.8) or the solution becomes non-finite.
 
-CLI: ``python -m sweep.flow --alpha DEG --t-end T --out FILE.csv`` (see ``__main__``).
+Batched (torch, imported only from ``sweep.flow.batched``)
+--------------------------------------------------------
+``bs = BatchedPlateSolver(solver, device="cpu", dtype="float64")``: B flows per call with
+``solver``'s operators. ``bs.states([FlowState, …])`` / ``bs.steady_states(B)`` →
+``BatchState``; ``bs.step(batch, alpha_ddot (B,), pulses=[[PulseParams, …] per member])``
+→ ``(BatchState, BatchOutput)`` (c_L, c_D, c_M, traction, … as tensors (B,), NaN for a
+failed member); ``bs.failures(batch)`` → {member: SolverDiverged}; ``bs.pressure_at(out,
+x)``, ``bs.member(batch, b)`` → ``FlowState``, ``bs.vorticity(batch, b, frame)``,
+``bs.reset_members(batch, members, flow)``.
+
+CLI: ``python -m sweep.flow --alpha DEG --t-end T --out FILE.csv`` (see ``__main__``;
+``--backend numpy|torch --batch B`` for B staggered copies).
 """
 
 from .forcing import NORMALISATIONS, PulseForcing, PulseParams
