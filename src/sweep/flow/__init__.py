@@ -7,8 +7,9 @@ factor for the viscous term (``integrating_factor``), the 2nd-order IF-HERK inte
 (``ifherk``), Roma/Yang DDFs (``ddf``) and 48 plate points (``plate``), the Schur complement
 of the no-slip constraint planned once (``operators``), body-frame advection
 (``advection``), pulsed point forcing (``forcing``), loads (``loads``), disk cache
-(``cache``). numpy/scipy only (torch in ``batched``, ``batched_kernels``). Units: U = c = ρ = 1; α positive nose-up (clockwise), lift
-positive up, free stream (1, 0) in the wind tunnel.
+(``cache``). numpy/scipy only (torch in ``batched``, ``batched_kernels``). Units:
+U = c = ρ = 1; α positive nose-up (clockwise), lift positive up, free stream (1, 0) in the
+wind tunnel.
 
 API for the environment
 -----------------------
