@@ -173,3 +173,21 @@ def test_reset_members_and_member_round_trip(paper_solver, batched64):
     assert batched64.member(state, 2).alpha_dot == pytest.approx(-5.0 * paper_solver.params.dt)
     x, y, w = batched64.vorticity(state, 1)
     assert w.shape == (x.size, y.size)
+
+
+def test_batch_of_eight_uses_the_planned_correction_fields(paper_solver, batched64):
+    """From B = 8 on the correction's streamfunction is the product g·Ψ(M): same flows."""
+    from sweep.flow.batched import GEMM_BATCH
+
+    start = paper_solver.steady_state().with_time(0.46)
+    add = np.linspace(-2.0, 2.0, GEMM_BATCH)
+    pulses = [REPRESENTATIVE if b % 2 else EXTREME for b in range(GEMM_BATCH)]
+    state = batched64.states([start] * GEMM_BATCH)
+    for _ in range(8):
+        state, out = batched64.step(state, add, pulses)
+    for b in (0, GEMM_BATCH - 1):
+        ref = scalar_run(paper_solver, start, np.full(8, add[b]), pulses[b])
+        assert (
+            abs(float(out.c_L[b]) - ref["loads"][-1, 0]) <= 1e-10 * np.abs(ref["loads"][:, 0]).max()
+        )
+        assert rel(batched64.member(state, b).omega, ref["omega"]) <= 1e-10

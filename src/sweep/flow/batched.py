@@ -9,10 +9,11 @@ cached ``FlowOperators``) on fields of shape (B, nx, ny): member b obeys
 
 with its own time t_b, pitch α_b, α̇_b, constant α̈_b over the step and its own force pulses
 f_b. Only the state differs between members; the operators are shared. Linear algebra
-differs from the scalar solver only in how it is grouped: the constraint correction's
-streamfunction Ψ(M_kind g) is the product of g with the planned fields Ψ(M_kind) (one GEMM
-for the batch instead of a windowed FFT convolution per member), and E C ψ reads ψ on the
-support of E C only. Members agree with ``PlateSolver`` to round-off (≈ 1e−13 in float64).
+differs from the scalar solver only in how it is grouped: from B = 8 on, the constraint
+correction's streamfunction Ψ(M_kind g) is the product of g with the planned fields
+Ψ(M_kind) (one GEMM for the batch instead of a windowed FFT convolution per member), and
+E C ψ reads ψ on the support of E C only. Members agree with ``PlateSolver`` to round-off
+(≈ 1e−13 in float64).
 
 Health, per member and without a host round trip: the checks of ``PlateSolver.step`` in
 its order (kinematic CFL at the box corners, runaway CFL of the flow, non-finite traction,
@@ -57,6 +58,8 @@ from .solver import (
 )
 
 DTYPES = {"float64": torch.float64, "float32": torch.float32}
+#: from this batch size on, Ψ(M g) is the product g·Ψ(M) (below: the windowed FFT solve)
+GEMM_BATCH = 8
 #: failure codes of ``BatchState.fail_code`` (0: healthy), in the order of the checks
 KINEMATIC, RUNAWAY_FLOW, TRACTION, LOADS = 1, 2, 3, 4
 
@@ -137,7 +140,7 @@ class BatchedPlateSolver:
         self.grid = g = solver.grid
         self.h = p.dt
         self.cfl_limit = solver.cfl_limit
-        self.n = n = ops.n
+        self.n = ops.n
         self.ds = ops.ds
         self.xhat_np = np.array(solver.xhat, dtype=np.float64)
         self.xhat = torch.as_tensor(self.xhat_np, device=dev)
@@ -147,14 +150,10 @@ class BatchedPlateSolver:
         self.forcing = PulseSourceT(g, dt, dev)
         self.win = ops.window.slices
         self.wshape = (ops.window.ni, ops.window.nj)
-        self.m, self.s_inv, self.psi_m = {}, {}, {}
+        self.poisson_window = LGFConvolutionT(ops.poisson_window, dt, dev, self.kernels)
+        self.m, self.s_inv, self._psi_m = {}, {}, {}
         for kind in ("H", "0"):
             m = np.asarray(ops.m[kind], dtype=np.float64)
-            # Ψ(M_kind): streamfunction of each force field, (2n, nx·ny)
-            fields = [ops.poisson_window(m[:, k].reshape(self.wshape)) for k in range(2 * n)]
-            self.psi_m[kind] = torch.as_tensor(np.stack(fields).reshape(2 * n, -1), device=dev).to(
-                dt
-            )
             self.m[kind] = torch.as_tensor(m.T.copy(), device=dev).to(dt)  # (2n, |W|)
             self.s_inv[kind] = torch.as_tensor(ops.s_inv[kind].T.copy(), device=dev).to(dt)
         ec = ops.surface.ec.tocsc()
@@ -165,6 +164,17 @@ class BatchedPlateSolver:
         cy = np.array([g.y[0], g.y[-1], g.y[0], g.y[-1]])
         self.corner_x = torch.as_tensor(cx, device=dev)
         self.corner_y = torch.as_tensor(cy, device=dev)
+
+    def psi_m(self, kind: str) -> torch.Tensor:
+        """Ψ(M_kind): the streamfunctions of the 2n force fields, (2n, nx·ny), planned on
+        first use (2n windowed solves)."""
+        if kind not in self._psi_m:
+            ops = self.plate.ops
+            m = np.asarray(ops.m[kind], dtype=np.float64)
+            fields = [ops.poisson_window(m[:, k].reshape(self.wshape)) for k in range(2 * self.n)]
+            psi_m = np.stack(fields).reshape(2 * self.n, -1)
+            self._psi_m[kind] = torch.as_tensor(psi_m, device=self.device).to(self.dtype)
+        return self._psi_m[kind]
 
     # ----------------------------------------------------------------- states
     def states(self, flows: Sequence[FlowState]) -> BatchState:
@@ -310,8 +320,12 @@ class BatchedPlateSolver:
             )
             r2 = r2.to(self.dtype) - psi.reshape(b, -1)[:, self.ec_cols] @ self.ec_t
             g = r2 @ self.s_inv[kind]
-            ystar[(slice(None), *self.win)] += (g @ self.m[kind]).reshape(b, *self.wshape)
-            psi += (g @ self.psi_m[kind]).reshape(psi.shape)
+            corr = (g @ self.m[kind]).reshape(b, *self.wshape)
+            ystar[(slice(None), *self.win)] += corr
+            if b >= GEMM_BATCH:  # one GEMM for the batch beats b windowed FFT solves
+                psi += (g @ self.psi_m(kind)).reshape(psi.shape)
+            else:
+                psi += self.poisson_window(corr)
             return ystar, psi, g
 
         def add_force(x, g, kind, scale):
