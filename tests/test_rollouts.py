@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sweep.controllers import make_controller
-from sweep.rollouts import RECORD_KEYS, evaluate, spec_lift_index
+from sweep.rollouts import RECORD_KEYS, evaluate, evaluate_batched, spec_lift_index
 
 
 @pytest.mark.parametrize(
@@ -56,6 +56,13 @@ def test_records_follow_the_metric_definitions():
         np.testing.assert_allclose(s["t"], 0.1 * np.arange(200))
 
 
-def test_batched_rejects_viscous():
+def test_batched_viscous_goes_to_the_torch_path():
+    """The Wagner array core rejects the viscous env; ``batched=True`` (or backend=torch in
+    the spec) sends it to ``sweep.viscous_evaluation`` instead."""
     with pytest.raises(ValueError, match="batched evaluation exists for env='wagner' only"):
-        evaluate(make_controller("none"), dict(env="viscous"), [0], batched=True)
+        evaluate_batched(make_controller("none"), dict(env="viscous"), [0])
+    pytest.importorskip("torch")
+    spec = dict(env="viscous", n_steps=2, disturbance="none")
+    (rec,), _ = evaluate(make_controller("none"), spec, [0], batched=True)
+    (ref,), _ = evaluate(make_controller("none"), spec, [0], batched=False)
+    assert rec == pytest.approx(ref, rel=1e-10)

@@ -226,7 +226,7 @@ class ViscousVectorEnv(VectorEnv):
     def reset(self, *, seed: int | Sequence[int | None] | None = None, options=None):
         n = self.num_envs
         seeds = [None] * n if seed is None else seed
-        if isinstance(seeds, int):
+        if isinstance(seeds, int | np.integer):
             seeds = [seeds + i for i in range(n)]
         if len(seeds) != n:
             raise ValueError(f"{len(seeds)} seeds for num_envs = {n}")
