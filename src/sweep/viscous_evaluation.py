@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from gymnasium.utils import seeding
 
+from sweep.envs import build_parts
 from sweep.envs.memory import push
 from sweep.envs.viscous import ViscousEnvParams
 from sweep.envs.viscous_vector import ViscousBatch
@@ -39,7 +40,11 @@ def evaluate_viscous_batched(
     name, memory, kw = split_spec(spec)
     if name != "viscous":
         raise ValueError(f"batched viscous evaluation needs env='viscous', not {name!r}")
-    params = ViscousEnvParams(**{**kw, "terminate_on_lift": terminate_on_lift})
+    kw["terminate_on_lift"] = terminate_on_lift
+    disturbance, obs = kw.pop("disturbance", None), kw.pop("obs", None)
+    fidelity, forcing = kw.pop("fidelity", "paper"), kw.pop("forcing", None)
+    parts = build_parts(name, disturbance, obs, fidelity, forcing, **kw)
+    params = ViscousEnvParams(**kw)
     seeds = [int(s) for s in seeds]
     batch = batch or DEFAULT_BATCH.get(params.device.split(":")[0], 8)
     records, all_series = [], []
@@ -48,7 +53,7 @@ def evaluate_viscous_batched(
         wave = seeds[lo : lo + batch]
         b = len(wave)
         if b not in cores:
-            cores[b] = ViscousBatch(b, params)
+            cores[b] = ViscousBatch(b, params, *parts)
         for seed, (ret, length, terminated, infos) in zip(
             wave, _run_wave(cores[b], controller, wave, memory), strict=True
         ):

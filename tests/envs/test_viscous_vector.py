@@ -15,6 +15,7 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv  # noqa: E402
 from sweep.config_errors import ConfigError  # noqa: E402
 from sweep.controllers.base import NoControl, Proportional, lift_index  # noqa: E402
 from sweep.envs import make_env  # noqa: E402
+from sweep.envs.pulses import RandomPulses  # noqa: E402
 from sweep.envs.viscous_vector import ViscousVectorEnv  # noqa: E402
 from sweep.rollouts import evaluate, evaluate_sequential  # noqa: E402
 from tests.envs.test_viscous_env import TABLE_P  # noqa: E402
@@ -60,8 +61,8 @@ def assert_same(vec_rows, ref_rows, tol=1e-10):
 def test_episodes_and_autoresets_equal_sync_vector_env_of_viscous_env():
     """Acceptance 3: random pulses, pressure sensors, memory 4, an α limit that ends some
     episodes early, 10-step truncation: 26 steps cross two autoresets of every member."""
-    kwargs = {"obs": "pressure", "disturbance": "two_pulses", "n_steps": 10, "alpha_limit": 0.02}
-    kwargs["pulse_ranges"] = {"first_t0": 0.06, "max_delay": 0.1}  # pulses inside 10 steps
+    early = RandomPulses(2, ranges={"first_t0": 0.06, "max_delay": 0.1})  # inside 10 steps
+    kwargs = {"obs": "pressure", "disturbance": early, "n_steps": 10, "alpha_limit": 0.02}
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, (26, 3, 1)).astype(np.float32)
     actions[:, 2] = 1.0  # member 2 pitches up until α ≥ 0.02: early terminations
@@ -125,18 +126,18 @@ def test_make_vec_gives_the_vector_env():
 
 
 def test_backend_and_dtype_are_checked():
-    with pytest.raises(ConfigError, match="unknown backend"):
+    with pytest.raises(ConfigError, match="unknown env.kwargs.backend 'jax'"):
         make_env("viscous", backend="jax")
-    with pytest.raises(ConfigError, match="unknown dtype"):
+    with pytest.raises(ConfigError, match="unknown env.kwargs.dtype"):
         make_env("viscous", dtype="float16")
     env = gym.make("sweep/Viscous-v0", backend="torch", n_steps=1)  # a single env: numpy
     env.reset(seed=0)
 
 
 def test_batched_evaluation_equals_sequential_with_vorticity():
-    spec = {"env": "viscous", "memory": 4, "obs": "pressure", "disturbance": "one_pulse"}
+    one = RandomPulses(1, ranges={"first_t0": 0.1})
+    spec = {"env": "viscous", "memory": 4, "obs": "pressure", "disturbance": one}
     spec.update(n_steps=12, record_vorticity=True, vorticity_times=[0.0, 0.15, 0.36])
-    spec["pulse_ranges"] = {"first_t0": 0.1}
     ctrl = Proportional(0.5, lift_index(10, 4))
     ref_rec, ref_ser = evaluate_sequential(ctrl, spec, [7, 8, 9], False, 2)
     rec, ser = evaluate(ctrl, {**spec, "backend": "torch"}, [7, 8, 9], series=2)

@@ -12,16 +12,16 @@ import pytest
 
 torch = pytest.importorskip("torch")
 
-from sweep.envs.pulses import make_pulse_disturbance  # noqa: E402
+from sweep.envs.pulses import RandomPulses, extreme, representative  # noqa: E402
 from sweep.flow import PlateSolver, SolverDiverged  # noqa: E402
 from sweep.flow.batched import BatchedPlateSolver  # noqa: E402
 
 torch.set_num_threads(1)
 
 SENSORS = np.linspace(-0.2, 0.2, 7)
-REPRESENTATIVE = make_pulse_disturbance("representative").sample(None)
-EXTREME = make_pulse_disturbance("extreme").sample(None)
-TWO = make_pulse_disturbance("two_pulses").sample(np.random.default_rng(5))
+REPRESENTATIVE = representative().sample(None)
+EXTREME = extreme().sample(None)
+TWO = RandomPulses(2).sample(np.random.default_rng(5))
 
 
 def schedules(n_steps: int, h: float) -> np.ndarray:

@@ -2,15 +2,17 @@
 
 ``ViscousBatch`` is :class:`~sweep.envs.viscous.ViscousEnv`'s step for B members advanced
 together by :class:`sweep.flow.batched.BatchedPlateSolver` (built from the same cached
-operators and steady state): the same :class:`ViscousEnvParams`, observation set,
-``reward`` and ``violations`` functions, pulse disturbance (drawn per episode from the
-member's own generator), power, delayed lift, lift limit only with ``terminate_on_lift``,
+operators and steady state): the same :class:`ViscousEnvParams`, observation set object
+(its ``viscous_values`` of each member's last solver output), ``reward`` and
+``violations`` functions, disturbance object (pulses drawn per episode from the member's
+own generator), power, delayed lift, lift limit only with ``terminate_on_lift``,
 truncation after ``n_steps`` and solver blow-ups as violations (a diverged member is frozen
 by the solver and ends its episode; the others go on). Member b's episode equals
 ``ViscousEnv``'s for the same seed; observations are float32 in both (its float64 sources
 agree to round-off).
 
-``ViscousVectorEnv(num_envs, memory=1, **viscous_kwargs)`` wraps it in gymnasium's
+``ViscousVectorEnv(num_envs, memory=1, disturbance=…, obs=…, fidelity=…, **constants)``
+takes ``make_env("viscous", …)``'s arguments and wraps the batch in gymnasium's
 ``VectorEnv`` conventions: batched observations (B, memory·d) float32, rewards (B,)
 float64, terminations and truncations (B,) bool, infos as a dict of arrays with ``_key``
 masks (gymnasium's own aggregation), next-step autoreset (``metadata["autoreset_mode"]``):
@@ -33,10 +35,9 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from sweep.envs import build_parts
 from sweep.envs.memory import push
-from sweep.envs.observations import viscous_observation_set
 from sweep.envs.pomdp import check_action
-from sweep.envs.pulses import make_pulse_disturbance
 from sweep.envs.viscous import (
     ViscousEnvParams,
     VorticityRecorder,
@@ -44,7 +45,7 @@ from sweep.envs.viscous import (
     shared_solver,
     violations,
 )
-from sweep.flow import FlowState, SolverParams
+from sweep.flow import FlowState, SolverParams, StepOutput
 from sweep.flow.batched import BatchedPlateSolver, BatchPulses
 
 log = logging.getLogger(__name__)
@@ -61,30 +62,26 @@ def shared_batched_solver(params: SolverParams, device: str, dtype: str) -> Batc
 
 
 class ViscousBatch:
-    """B members of the viscous POMDP (module docstring); ``reset`` before ``step``."""
+    """B members of the viscous POMDP (module docstring) with the ``disturbance`` and
+    observation set ``obs_set`` objects of ``ViscousEnv``; ``reset`` before ``step``."""
 
     HISTORY = ("t", "c_L", "c_D", "c_M", "alpha", "alpha_dot")
 
-    def __init__(self, num_envs: int, params: ViscousEnvParams) -> None:
+    def __init__(self, num_envs: int, params: ViscousEnvParams, disturbance, obs_set) -> None:
         self.params = p = params
         self.num_envs = b = int(num_envs)
         sp = p.solver_params()
-        self.disturbance = make_pulse_disturbance(
-            p.disturbance, p.forcing, p.pulse_ranges, p.pulses, sp.xlim, sp.ylim
-        )
-        self.obs_set = viscous_observation_set(p.obs, p.sensors)
+        self.disturbance = disturbance
+        self.obs_set = obs_set
         self.substeps = p.substeps
         self.steady: FlowState = shared_solver(sp)[1]
         self.solver = shared_batched_solver(sp, p.device, p.dtype)
-        self.sensors = self.solver.sensor_matrix(p.sensors) / p.pressure_scale
         self.state = self.solver.states([self.steady] * b)
         self.pulses: list[tuple] = [()] * b
         self._pulses = BatchPulses(self.pulses)
         self.k = np.zeros(b, dtype=np.int64)
         self.prev_alpha_ddot = np.zeros(b)
-        ns = len(self.obs_set.extras)
-        self.last = np.zeros((b, 3 + ns))  # c_L, c_D, c_M, scaled Δp of the last output
-        self.has_last = np.zeros(b, dtype=bool)
+        self.last: list[StepOutput | None] = [None] * b  # each member's last solver output
         self.recorders = (
             [VorticityRecorder(self.solver.plate, p.vorticity_times, p.tau, p.n_steps)
              for _ in range(b)]
@@ -104,10 +101,9 @@ class ViscousBatch:
         self.state = self.solver.reset_members(self.state, members, self.steady)
         self.k[members] = 0
         self.prev_alpha_ddot[members] = 0.0
-        self.has_last[members] = False
-        self.last[members] = 0.0
         infos = []
         for b in members:
+            self.last[b] = None
             if self.recorders is not None:
                 self.recorders[b].clear()
                 self.recorders[b].maybe(0, self.steady)
@@ -125,13 +121,12 @@ class ViscousBatch:
         state, subs = start, []
         for _ in range(self.substeps):
             state, out = solver.step(state, alpha_ddot, self._pulses)
-            dp = out.pressure @ self.sensors if self.obs_set.extras else out.c_L[:, None][:, :0]
-            cols = [out.t, out.c_L, out.c_D, out.c_M, out.alpha, out.alpha_dot]
-            subs.append(torch.cat([torch.stack(cols, dim=1), dp], dim=1))
+            cols = [out.t, out.c_L, out.c_D, out.c_M, out.alpha, out.alpha_dot, out.cfl]
+            subs.append(torch.cat([torch.stack(cols, dim=1), out.traction], dim=1))
         if not active.all():
             state = solver.merge(state, start, ~active)
         self.state = state
-        host = torch.stack(subs).cpu().numpy()  # (substeps, B, 6 + n_sensors)
+        host = torch.stack(subs).cpu().numpy()  # (substeps, B, 7 + 2n): loads, traction
         failed = state.failed.cpu().numpy() & active
         t_now, a_now, ad_now = (x.cpu().numpy() for x in (state.t, state.alpha, state.alpha_dot))
         causes = solver.failures(state) if failed.any() else {}
@@ -151,27 +146,31 @@ class ViscousBatch:
         """ViscousEnv.step's bookkeeping for member i (``sub``: its solver steps' outputs)."""
         p = self.params
         self.k[i] += 1
-        ok = np.isfinite(sub[:, 1])
-        done = sub[ok]
+        done = sub[np.isfinite(sub[:, 1])]
         if done.shape[0]:
-            self.last[i] = done[-1, 1:4].tolist() + done[-1, 6:].tolist()
-            self.has_last[i] = True
-        c_l = float(self.last[i, 0]) if self.has_last[i] else 0.0
+            t1, cl1, cd1, cm1, a1, ad1, cfl1 = (float(v) for v in done[-1, :7])
+            solver = self.solver
+            self.last[i] = StepOutput(
+                t1, a1, ad1, cl1, cd1, cm1, solver.xhat_np, done[-1, 7:].copy(), solver.ds, cfl1
+            )
+        out = self.last[i]
+        c_l = out.c_L if out is not None else 0.0
         broken = violations(alpha, alpha_dot, c_l, p) + (("solver",) if diverged else ())
         terminated = bool(broken)
         r = reward(c_l, alpha_ddot - self.prev_alpha_ddot[i], terminated, p)
         self.prev_alpha_ddot[i] = alpha_ddot
         truncated = bool(self.k[i] >= p.n_steps and not terminated)
         obs[0], obs[1] = alpha, alpha_dot
-        if self.has_last[i]:
-            obs[2] = c_l / p.lift_scale
-            obs[3:] = self.last[i, 3:]
+        if out is not None:
+            obs[2] = out.c_L / p.lift_scale
+            if self.obs_set.extras:
+                obs[3:] = self.obs_set.viscous_values(out)
         power = float(sum(-o[3] * o[5] for o in done) / len(done)) if len(done) else 0.0
         info: dict[str, Any] = {
             "t": t,
             "c_L": c_l,
-            "c_D": float(self.last[i, 1]) if self.has_last[i] else 0.0,
-            "c_M": float(self.last[i, 2]) if self.has_last[i] else 0.0,
+            "c_D": float(out.c_D) if out is not None else 0.0,
+            "c_M": float(out.c_M) if out is not None else 0.0,
             "power": power,
             "alpha": alpha,
             "alpha_dot": alpha_dot,
@@ -201,10 +200,20 @@ class ViscousVectorEnv(VectorEnv):
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, memory: int = 1, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        num_envs: int,
+        memory: int = 1,
+        disturbance: Any = None,
+        obs: Any = None,
+        fidelity: str = "paper",
+        forcing: str | None = None,
+        **kwargs: Any,
+    ) -> None:
         kwargs.setdefault("backend", "torch")
+        parts = build_parts("viscous", disturbance, obs, fidelity, forcing, **kwargs)
         self.params = ViscousEnvParams(**kwargs)
-        self.core = ViscousBatch(num_envs, self.params)
+        self.core = ViscousBatch(num_envs, self.params, *parts)
         self.num_envs = num_envs
         self.memory = int(memory)
         self.frame = self.core.obs_set.size

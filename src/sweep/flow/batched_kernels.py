@@ -46,7 +46,7 @@ class LGFConvolutionT:
 
     def __init__(self, conv: LGFConvolution, dtype: torch.dtype, device, kernels: str):
         self.nx, self.ny = conv.grid.shape
-        self.px, self.py = conv.transform_shape
+        self.px, self.py = conv.px, conv.py
         cdt = torch.complex64 if dtype == torch.float32 else torch.complex128
         self.khat = torch.as_tensor(conv.khat, device=device).to(cdt)
         self.khat_np = conv.khat.astype(np.complex64 if dtype == torch.float32 else np.complex128)
