@@ -2,7 +2,7 @@
 torch backend, on the episodes ``experiment=viscous_baselines`` evaluates.
 
     python bench/bench_viscous_eval.py [--episodes 16] [--gain 0.5] [--disturbance two_pulses]
-        [--backends numpy torch:float64 torch:float32] [--batch 8]
+        [--backends numpy torch:float64 torch:float32] [--batch B]
 
 Runs ``sweep.rollouts.evaluate`` (what ``final_evals`` calls) on the viscous_baselines
 cell's env spec (memory 4, obs no_wake, forcing authors_code, no lift termination) for
@@ -36,7 +36,7 @@ def main() -> None:
     ap.add_argument("--gain", type=float, default=0.5)
     ap.add_argument("--disturbance", default="two_pulses")
     ap.add_argument("--backends", nargs="+", default=["numpy", "torch:float64", "torch:float32"])
-    ap.add_argument("--batch", type=int, default=8)
+    ap.add_argument("--batch", type=int, default=None, help="members per wave (default by device)")
     args = ap.parse_args()
     torch.set_num_threads(1)
     spec = {"env": "viscous", "memory": 4, "obs": "no_wake", "fidelity": "paper"}

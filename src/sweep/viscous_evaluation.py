@@ -24,8 +24,8 @@ from sweep.envs.viscous import ViscousEnvParams
 from sweep.envs.viscous_vector import ViscousBatch
 from sweep.rollouts import _record, split_spec
 
-#: members per wave by device: on the 2-core CPU larger batches give nothing (bench/README.md)
-DEFAULT_BATCH = {"cpu": 8, "cuda": 256}
+#: members per wave by device (bench/README.md: per-flow cost falls up to B = 32 on the CPU)
+DEFAULT_BATCH = {"cpu": 32, "cuda": 256}
 
 
 def evaluate_viscous_batched(

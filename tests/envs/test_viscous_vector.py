@@ -187,6 +187,7 @@ def test_table_columns_through_the_vector_env_equal_viscous_env():
         power += info["power"] / 100
         assert not term.any()
     assert trunc.all()
+    print(f"vector env, representative, no control: {ret[0]:.2f} {cl[0]:.4f}")
     assert abs(ret[0] - 58.8) < 1.0 and abs(cl[0] - 0.247) < 0.02 * 0.247
     for i, gain in enumerate(gains[1:], start=1):
         ref_ret, ref_cl, ref_cp = TABLE_P[gain]
