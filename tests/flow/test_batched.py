@@ -191,3 +191,15 @@ def test_batch_of_eight_uses_the_planned_correction_fields(paper_solver, batched
             abs(float(out.c_L[b]) - ref["loads"][-1, 0]) <= 1e-10 * np.abs(ref["loads"][:, 0]).max()
         )
         assert rel(batched64.member(state, b).omega, ref["omega"]) <= 1e-10
+
+
+def test_only_the_batched_modules_import_torch():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, sweep.flow, sweep.envs, sweep.envs.viscous, sweep.rollouts\n"
+        "print('torch' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
