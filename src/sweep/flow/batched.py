@@ -264,12 +264,20 @@ class BatchedPlateSolver:
             out[int(b)] = SolverDiverged(float(t[b]), cause)
         return out
 
-    def vorticity(self, state: BatchState, b: int, frame: str = "body"):
+    def vorticity(
+        self, state: BatchState, b: int, frame: str = "body"
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(x, y, ω) of member b, as ``PlateSolver.vorticity``."""
         return self.plate.vorticity(self.member(state, b), frame)
 
     # ------------------------------------------------------------------ step
-    def run(self, state, n_steps, alpha_ddot=0.0, pulses=None):
+    def run(
+        self,
+        state: BatchState,
+        n_steps: int,
+        alpha_ddot: float | Sequence[float] | np.ndarray | torch.Tensor = 0.0,
+        pulses: BatchPulses | Sequence[Sequence[PulseParams]] | None = None,
+    ) -> tuple[BatchState, list[BatchOutput]]:
         """Advance ``n_steps`` steps; return (state, list of BatchOutput)."""
         outs = []
         for _ in range(n_steps):
