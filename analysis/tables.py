@@ -5,6 +5,8 @@ controller, the return, ‖c_L‖₁ = τ Σ_k |c_L,k|, ‖α̈‖₁ = τ Σ_k 
 baseline is one deterministic policy, an RL row the mean ± std (ddof = 0) over its
 policies (seeds) of each policy's episode. The paper's values are hard-coded
 (:data:`PAPER_TABLE`, from ``paper/main.tex``) and written beside ours as ``(paper)``.
+Where grid-convergence runs exist, a ``verdict`` column gives each cell's verdict
+(:mod:`analysis.convergence`, docs/fidelity.md).
 """
 
 from __future__ import annotations
@@ -235,6 +237,17 @@ def viscous_table_text(table: pd.DataFrame) -> tuple[pd.DataFrame, list[str]]:
         text[md] = ours
         text[f"{md} (paper)"] = paper
         latex += [tex, f"{tex} (paper)"]
+    verdicts = [f"{m}_verdict" for m in TABLE_METRICS if f"{m}_verdict" in table]
+    if verdicts:
+        text["verdict"] = [
+            "; ".join(
+                f"{TABLE_METRICS[c.removesuffix('_verdict')][0]}: {v}"
+                for c, v in zip(verdicts, vs, strict=True)
+                if v
+            )
+            for vs in zip(*(table[c] for c in verdicts), strict=True)
+        ]
+        latex.append("verdict")
     return text, latex
 
 
@@ -248,8 +261,7 @@ def summary_table(evaluations: pd.DataFrame, random_state: int = 0) -> pd.DataFr
     last = last_checkpoint(evaluations)
     if last.empty:
         return pd.DataFrame(
-            columns=[*SUMMARY_KEYS, "steps", "n_seeds", "mean", "std", "iqm", "iqm_low"]
-            + ["iqm_high"]
+            columns=[*SUMMARY_KEYS, "steps", "n_seeds", "mean", "std", "iqm", "iqm_low", "iqm_high"]
         )
     records = []
     for keys, rows in last.groupby(list(SUMMARY_KEYS), dropna=False, sort=True):

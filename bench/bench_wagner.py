@@ -18,9 +18,9 @@ from collections import deque
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from sweep.envs import make_env  # noqa: E402
+from sweep.envs import make_env
 
 
 def env_steps_per_s(steps: int, via_gym_make: bool = False) -> float:
@@ -84,7 +84,7 @@ def reference_steps_per_s(steps: int) -> float:
     a = np.zeros(1, dtype=np.float32)
     t0 = time.perf_counter()
     for _ in range(steps):
-        _, _, term, trunc, _ = env.step(a)
+        _, _, _, trunc, _ = env.step(a)
         if trunc:
             env.reset()
     return steps / (time.perf_counter() - t0)

@@ -16,6 +16,7 @@ kwargs:
   pivot: 0.0                    # d, pivot behind the midchord
   wake_input: ${fidelity.wake_input}
   pressure_factor: ${fidelity.pressure_factor}
+  wake_c: ${fidelity.wake_c}
 # What each scale means for this env (the scale group picks one).
 budget:
   smoke: {total_steps: 800, eval_every: 400, eval_episodes: 10, learning_starts: 200}

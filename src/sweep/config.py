@@ -99,6 +99,7 @@ class FidelityConf:
     smooth_amplitude: str = "n"
     wake_input: str = "zoh"
     pressure_factor: str = "paper"
+    wake_c: str = "exact"
     viscous_sensors: list[float] = field(default_factory=list)
 
 
@@ -112,6 +113,17 @@ class ForcingConf:
     sigma_t: float = 0.02
     amp_x_max: float = 2.0
     normalisation: str = "authors_code"
+
+
+@dataclass
+class EngineConf:
+    """How TD3 cells train (``conf/engine``): ``sb3`` (one SB3 process per run, the
+    reference) or ``population`` (many members per process, ``sweep.population``)."""
+
+    name: str = "sb3"
+    device: str = "cpu"  # auto | cpu | cuda
+    precision: str = "fp32"  # fp32 | bf16
+    max_population: int = 1
 
 
 @dataclass
@@ -133,6 +145,7 @@ class SweepConfig:
     scale: ScaleConf = MISSING
     fidelity: FidelityConf = MISSING
     forcing: ForcingConf = MISSING
+    engine: EngineConf = field(default_factory=EngineConf)
     seed: int = 0
     name: str = "default"
     runs_dir: str = "runs"

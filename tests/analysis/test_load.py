@@ -63,9 +63,12 @@ def test_columns_match_the_run_folder_doc():
 
 def test_evaluations_frame(run_data):
     ev = run_data.evaluations
-    assert list(ev.columns) == [*DOCUMENTED_CELL_KEYS, "cell", "run"] + (
-        DOCUMENTED_EVALUATION_COLUMNS
-    )
+    assert list(ev.columns) == [
+        *DOCUMENTED_CELL_KEYS,
+        "cell",
+        "run",
+        *DOCUMENTED_EVALUATION_COLUMNS,
+    ]
     # one row per evaluation episode
     curves = ev[ev["name"] == "wagner_curves"]
     assert len(curves) == 2 * 3 * 2 * 10 * fx.N_CHECKPOINTS * fx.EVAL_EPISODES

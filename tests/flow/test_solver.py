@@ -34,7 +34,7 @@ def test_symmetric_pulse_keeps_zero_lift(paper_solver):
 def test_steady_state_is_symmetric_and_drags(paper_solver):
     steady = paper_solver.steady_state()
     assert steady.t == 0.0 and steady.alpha == 0.0 and steady.alpha_dot == 0.0
-    state, out = paper_solver.step(steady, 0.0)
+    _state, out = paper_solver.step(steady, 0.0)
     assert abs(out.c_L) < 1e-10
     assert 0.2 < out.c_D < 0.32  # design notes: ≈ 0.26 at t = 5 in the paper box
 
@@ -115,7 +115,7 @@ def test_vorticity_has_coordinates(paper_solver, alpha10_run):
     x, y, omega = paper_solver.vorticity(state)
     assert omega.shape == (x.size, y.size) == (185, 69)
     assert x[0] == pytest.approx(-1.26) and y[-1] == pytest.approx(0.51)
-    xw, yw, _ = paper_solver.vorticity(state, frame="wind_tunnel")
+    _xw, yw, _ = paper_solver.vorticity(state, frame="wind_tunnel")
     # the trailing edge (x̂ = 0.5, ŷ = 0) sits below the pivot at positive incidence
     i_te = int(np.argmin(np.abs(x - 0.5)))
     assert yw[i_te, paper_solver.grid.j0] == pytest.approx(-0.5 * np.sin(state.alpha), abs=0.02)

@@ -44,7 +44,7 @@ import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -218,7 +218,7 @@ class ViscousEnv(gym.Env):
     """Gymnasium env of the viscous POMDP (module docstring); kwargs as
     :class:`ViscousEnvParams`."""
 
-    metadata = {"render_modes": []}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
 
     def __init__(
         self,

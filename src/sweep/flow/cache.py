@@ -39,7 +39,7 @@ def load(path: Path, key: str) -> dict[str, np.ndarray] | None:
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}
-    except Exception:  # noqa: BLE001 - any unreadable file is a miss
+    except Exception:
         return None
     stored_key = arrays.pop("__key__", None)
     stored_sum = arrays.pop("__checksum__", None)
@@ -59,7 +59,7 @@ def save(path: Path, key: str, arrays: dict[str, np.ndarray]) -> None:
     fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **payload)
+            np.savez(fh, allow_pickle=False, **payload)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
