@@ -47,7 +47,8 @@ def evaluate_viscous_batched(
     params = ViscousEnvParams(**kw)
     seeds = [int(s) for s in seeds]
     batch = batch or DEFAULT_BATCH.get(params.device.split(":")[0], 8)
-    records, all_series = [], []
+    records: list[dict[str, Any]] = []
+    all_series: list[dict[str, Any]] = []
     cores: dict[int, ViscousBatch] = {}
     for lo in range(0, len(seeds), batch):
         wave = seeds[lo : lo + batch]

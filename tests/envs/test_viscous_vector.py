@@ -126,9 +126,9 @@ def test_make_vec_gives_the_vector_env():
 
 
 def test_backend_and_dtype_are_checked():
-    with pytest.raises(ConfigError, match="unknown env.kwargs.backend 'jax'"):
+    with pytest.raises(ConfigError, match=r"unknown env\.kwargs\.backend 'jax'"):
         make_env("viscous", backend="jax")
-    with pytest.raises(ConfigError, match="unknown env.kwargs.dtype"):
+    with pytest.raises(ConfigError, match=r"unknown env\.kwargs\.dtype"):
         make_env("viscous", dtype="float16")
     env = gym.make("sweep/Viscous-v0", backend="torch", n_steps=1)  # a single env: numpy
     env.reset(seed=0)

@@ -137,7 +137,7 @@ class ViscousBatch:
         infos: list[dict[str, Any] | None] = [None] * b
         for i in np.flatnonzero(active):
             infos[i], rew[i], term[i], trunc[i] = self._member_step(
-                i, host[:, i], bool(failed[i]), causes.get(i), alpha_ddot[i],
+                i, host[:, i], bool(failed[i]), causes.get(int(i)), alpha_ddot[i],
                 float(t_now[i]), float(a_now[i]), float(ad_now[i]), obs[i],
             )  # fmt: skip
         return obs, rew, term, trunc, infos
@@ -179,26 +179,28 @@ class ViscousBatch:
         if diverged:
             log.warning("%s; ending the episode as a constraint violation", cause)
             info["diverged"] = 1.0
-        if p.record_history:
+        self._records(i, info, done, diverged, terminated or truncated)
+        if terminated:
+            log.debug("episode ended at t = %.3f: %s", t, ", ".join(broken))
+        return info, r, terminated, truncated
+
+    def _records(self, i: int, info: dict, done: np.ndarray, diverged: bool, ended: bool) -> None:
+        """The optional info entries: solver-step history and vorticity snapshots."""
+        if self.params.record_history:
             for j, key in enumerate(self.HISTORY):
-                h = np.full(self.substeps, np.nan)
+                h = np.full(self.substeps, np.nan)  # NaN after a blow-up
                 h[: done.shape[0]] = done[:, j]
                 info["sub_" + key] = h
         if self.recorders is not None:
             rec = self.recorders[i]
             if not diverged and int(self.k[i]) in rec.steps:
                 rec.take(self.solver.member(self.state, i))
-            if terminated or truncated:
+            if ended:
                 info["vorticity"] = rec.record()
-        if terminated:
-            log.debug("episode ended at t = %.3f: %s", t, ", ".join(broken))
-        return info, r, terminated, truncated
 
 
 class ViscousVectorEnv(VectorEnv):
     """Gymnasium vector env of the viscous POMDP (module docstring)."""
-
-    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(
         self,
@@ -210,6 +212,7 @@ class ViscousVectorEnv(VectorEnv):
         forcing: str | None = None,
         **kwargs: Any,
     ) -> None:
+        self.metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
         kwargs.setdefault("backend", "torch")
         parts = build_parts("viscous", disturbance, obs, fidelity, forcing, **kwargs)
         self.params = ViscousEnvParams(**kwargs)
@@ -228,10 +231,6 @@ class ViscousVectorEnv(VectorEnv):
         self._rngs: list[np.random.Generator | None] = [None] * num_envs
         self._autoreset = np.zeros(num_envs, dtype=bool)
 
-    @property
-    def np_random(self) -> tuple[np.random.Generator | None, ...]:
-        return tuple(self._rngs)
-
     def reset(self, *, seed: int | Sequence[int | None] | None = None, options=None):
         n = self.num_envs
         seeds = [None] * n if seed is None else seed
@@ -247,7 +246,7 @@ class ViscousVectorEnv(VectorEnv):
                     "options['reset_mask'] must be a bool array (num_envs,) with a True"
                 )
         members = np.flatnonzero(mask)
-        obs, infos = self._reset_members(members, [seeds[i] for i in members])
+        _, infos = self._reset_members(members, [seeds[int(i)] for i in members])
         self._autoreset[members] = False
         return self._stack.copy(), self._infos(members, infos)
 

@@ -129,6 +129,29 @@ def run_copies(args, solver, state, pulses, schedule, n_steps, snaps, snap_dir):
     return sorted(rows, key=lambda r: (round(r[0] / h), r[1])), failures, wall
 
 
+def write_copies(args, solver, state, pulses, schedule, n_steps, snaps, snap_dir) -> int:
+    """``--batch``/``--backend torch``: run the copies, write their rows; exit status."""
+    if args.batch < 1:
+        raise SystemExit("--batch must be ≥ 1")
+    rows, failures, wall = run_copies(
+        args, solver, state, pulses, schedule, n_steps, snaps, snap_dir
+    )
+    with open(args.out, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["t", "member", "c_L", "c_D", "c_M"])
+        for t, b, *loads in rows:
+            writer.writerow([f"{t:.6f}", b] + [f"{v:.10g}" for v in loads])
+    for b, exc in sorted(failures.items()):
+        print(f"copy {b}: {exc}", file=sys.stderr)
+    per = 1e3 * wall / (n_steps * args.batch)
+    print(
+        f"wrote {n_steps} steps × {args.batch} copies ({args.backend}) to {args.out}: "
+        f"{per:.3f} ms per flow-step",
+        file=sys.stderr,
+    )
+    return 1 if failures else 0
+
+
 def save_snapshot(snap_dir: Path, t: float, member: int, x, y, omega, t_state: float) -> None:
     snap_dir.mkdir(parents=True, exist_ok=True)
     np.savez(snap_dir / f"omega_t{t:.4f}_m{member}.npz", x=x, y=y, omega=omega, t=t_state)
@@ -165,25 +188,7 @@ def main(argv: list[str] | None = None) -> int:
     n_steps = math.ceil(args.t_end / params.dt - 1e-9)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     if args.batch > 1 or args.backend == "torch":
-        if args.batch < 1:
-            raise SystemExit("--batch must be ≥ 1")
-        rows, failures, wall = run_copies(
-            args, solver, state, pulses, schedule, n_steps, snaps, snap_dir
-        )
-        with open(args.out, "w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(["t", "member", "c_L", "c_D", "c_M"])
-            for t, b, *loads in rows:
-                writer.writerow([f"{t:.6f}", b] + [f"{v:.10g}" for v in loads])
-        for b, exc in sorted(failures.items()):
-            print(f"copy {b}: {exc}", file=sys.stderr)
-        per = 1e3 * wall / (n_steps * args.batch)
-        print(
-            f"wrote {n_steps} steps × {args.batch} copies ({args.backend}) to {args.out}: "
-            f"{per:.3f} ms per flow-step",
-            file=sys.stderr,
-        )
-        return 1 if failures else 0
+        return write_copies(args, solver, state, pulses, schedule, n_steps, snaps, snap_dir)
     with open(args.out, "w", newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(["t", "c_L", "c_D", "c_M"])

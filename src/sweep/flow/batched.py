@@ -151,7 +151,9 @@ class BatchedPlateSolver:
         self.win = ops.window.slices
         self.wshape = (ops.window.ni, ops.window.nj)
         self.poisson_window = LGFConvolutionT(ops.poisson_window, dt, dev, self.kernels)
-        self.m, self.s_inv, self._psi_m = {}, {}, {}
+        self.m: dict[str, torch.Tensor] = {}
+        self.s_inv: dict[str, torch.Tensor] = {}
+        self._psi_m: dict[str, torch.Tensor] = {}
         for kind in ("H", "0"):
             m = np.asarray(ops.m[kind], dtype=np.float64)
             self.m[kind] = torch.as_tensor(m.T.copy(), device=dev).to(dt)  # (2n, |W|)
