@@ -49,7 +49,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from sweep.config_errors import ConfigError, check_positive_int
+from sweep.config_errors import ConfigError, check_choice, check_positive_int
 from sweep.envs.observations import ObservationSet
 from sweep.envs.pomdp import check_action
 from sweep.envs.pulses import FixedPulses, NoPulses, RandomPulses
@@ -59,6 +59,7 @@ log = logging.getLogger(__name__)
 
 DEFAULT_VORTICITY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
 PulseDisturbance = NoPulses | FixedPulses | RandomPulses
+BACKENDS = ("numpy", "torch")
 
 
 @dataclass(frozen=True)
@@ -67,7 +68,11 @@ class ViscousEnvParams:
     which are objects of their own (defaults: the paper's, docs/model.md §3).
 
     ``solver``: overrides of :class:`SolverParams` (e.g. ``{"dx": 0.0075, "dt": 0.003}``
-    for Δx/2; τ must stay a whole number of solver steps).
+    for Δx/2; τ must stay a whole number of solver steps). ``backend``: the solver of
+    batched runs (``"numpy"``: :class:`PlateSolver` one flow at a time, the default;
+    ``"torch"``: :class:`sweep.flow.batched.BatchedPlateSolver`, many flows per call, used
+    by the vector env and batched evaluation) with its ``device`` and field ``dtype``; a
+    single ``ViscousEnv`` always runs ``PlateSolver``.
     """
 
     terminate_on_lift: bool = True
@@ -84,8 +89,13 @@ class ViscousEnvParams:
     record_history: bool = False
     record_vorticity: bool = False
     vorticity_times: tuple[float, ...] = DEFAULT_VORTICITY_TIMES
+    backend: str = "numpy"
+    device: str = "cpu"
+    dtype: str = "float64"
 
     def __post_init__(self) -> None:
+        check_choice("env.kwargs.backend", self.backend, BACKENDS)
+        check_choice("env.kwargs.dtype", self.dtype, ("float64", "float32"))
         check_positive_int("n_steps", self.n_steps, 1)
         for name in ("tau", "alpha_ddot_max", "lift_scale", "lift_limit", "alpha_limit"):
             v = getattr(self, name)
