@@ -310,6 +310,7 @@ class ViscousEnv(gym.Env):
     def _advance(self, alpha_ddot: float):
         """The agent step's solver steps; (state, last output, outputs, diverged message)."""
         state, out, subs = self._state, None, []
+        assert state is not None, "call reset() before step()"
         try:
             for _ in range(self.substeps):
                 state, out = self.solver.step(state, alpha_ddot, self.pulses)
@@ -330,4 +331,6 @@ class ViscousEnv(gym.Env):
 
     def vorticity(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(x̂, ŷ, ω) of the current flow (body frame, ω indexed [i, j])."""
+        if self._state is None:
+            raise RuntimeError("call reset() before vorticity()")
         return self.solver.vorticity(self._state)

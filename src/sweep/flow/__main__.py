@@ -175,7 +175,8 @@ def main(argv: list[str] | None = None) -> int:
         vals = [float(v) for v in text.split(",")]
         if len(vals) != 8:
             raise SystemExit(f"--pulse needs 8 comma-separated numbers, got {text!r}")
-        pulses.append(PulseParams(*vals, normalisation=args.normalisation))
+        x0, y0, sx, sy, t0, st, ax, ay = vals
+        pulses.append(PulseParams(x0, y0, sx, sy, t0, st, ax, ay, args.normalisation))
     schedule = parse_schedule(args.alpha_ddot)
     snaps = sorted(float(s) for s in args.snapshots.split(",")) if args.snapshots else []
     snap_dir = args.snapshot_dir or args.out.parent

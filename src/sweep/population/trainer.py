@@ -95,7 +95,7 @@ class PopulationTrainer:
         for step, _, (kind, k) in sorted(events):
             if kind == "episode" and self.hooks.episode:
                 self.hooks.episode(m, step, round(ro.ret, 6), ro.length)
-            elif kind == "checkpoint" and self.hooks.checkpoint:
+            elif kind == "checkpoint" and self.hooks.checkpoint and k is not None:
                 self.hooks.checkpoint(m, step, self._snapshot(m, ro, k))
         self.buffer.add(m, ro.arrays())
         if ro.stopped:
