@@ -105,6 +105,8 @@ class SweepConfig:
     total_steps: int = 0
     torch_threads: int = 1
     keep_every: int = 100_000  # keep the checkpoints at multiples of this (and the latest)
+    keep_replay_buffer: bool = False  # keep the last resume checkpoint when done (to extend)
+    lock_wait: float = 0.0  # seconds to wait for a run folder another launch holds
     progress: str = "auto"  # auto (bar on a terminal, log lines otherwise) | bar | log | off
     final_evals: list[FinalEvalConf] = field(default_factory=list)
     eval_seed_base: int = 1_000_000
@@ -115,32 +117,95 @@ def register() -> None:
     ConfigStore.instance().store(name="sweep_schema", node=SweepConfig)
 
 
+# ---------------------------------------------------------------------------------------------
+# Validation (issue 9): every value a launch can reject, checked before any folder exists.
+# Each failure is one line: the key, the bad value and what is allowed.
+# ---------------------------------------------------------------------------------------------
 PROGRESS = ("auto", "bar", "log", "off")
 
 
-def validate(cfg: SweepConfig) -> None:
-    """Cross-group checks Hydra cannot do: options that do not fit the chosen env."""
+def _reject(key: str, value: Any, allowed: str) -> ConfigError:
+    return ConfigError(f"{key}={value} is not allowed; allowed: {allowed}")
+
+
+def _at_least(key: str, value: Any, minimum: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise _reject(key, value, f"an integer ≥ {minimum}")
+
+
+def check_runs_dir(runs_dir: str) -> None:
+    """``runs_dir`` must be a folder this process can create run folders in (or make)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    path = Path(runs_dir).absolute()
+    base = path
+    while not base.exists() and base != base.parent:
+        base = base.parent
+    if not base.is_dir():
+        what = "is a file" if base == path else f"is under the file {base}"
+        raise _reject("runs_dir", runs_dir, f"a folder (it {what})")
+    try:  # the only reliable test of writability (root passes os.access checks)
+        os.rmdir(tempfile.mkdtemp(prefix=".sweep-probe-", dir=base))
+    except OSError as err:
+        raise _reject(
+            "runs_dir", runs_dir, f"a folder this user can write in ({base}: {err.strerror})"
+        ) from None
+
+
+def validate(
+    cfg: SweepConfig,
+    disturbances: dict[str, list[str]] | None = None,
+    agents: dict[str, list[str]] | None = None,
+) -> None:
+    """Every check Hydra's types cannot do: ranges, and options that do not fit the env.
+
+    ``disturbances`` / ``agents`` (env name → option names, from ``conf/``) only serve to
+    list the allowed values in the messages.
+    """
     env = cfg.env.name
     if cfg.disturbance.env != env:
+        allowed = ", ".join((disturbances or {}).get(env, [])) or f"a disturbance of env={env}"
         raise ConfigError(
             f"disturbance={cfg.disturbance.name} belongs to env={cfg.disturbance.env}, "
-            f"not env={env}"
+            f"not env={env}; allowed: {allowed}"
         )
     if cfg.env.obs_allowed and cfg.obs.name not in cfg.env.obs_allowed:
-        allowed = ", ".join(cfg.env.obs_allowed)
-        raise ConfigError(f"obs={cfg.obs.name} is not available for env={env}; allowed: {allowed}")
+        raise _reject("obs", f"{cfg.obs.name} (env={env})", ", ".join(cfg.env.obs_allowed))
     if cfg.agent.name in ("lqg", "lqg_designed") and env != "wagner":
-        raise ConfigError(f"agent={cfg.agent.name} is designed for env=wagner, not env={env}")
+        allowed = ", ".join((agents or {}).get(env, [])) or "td3, none, proportional"
+        raise ConfigError(
+            f"agent={cfg.agent.name} is designed for env=wagner, not env={env}; allowed: {allowed}"
+        )
     if cfg.agent.name == "td3" and cfg.agent.td3 is None:
         raise ConfigError("agent=td3 needs its td3 settings")
-    if cfg.agent.name == "td3" and cfg.total_steps < 1:
-        raise ConfigError(f"total_steps must be ≥ 1 for agent=td3, got {cfg.total_steps}")
+    _at_least("memory", cfg.memory, 1)
+    _at_least("seed", cfg.seed, 0)
+    _at_least("total_steps", cfg.total_steps, 1 if cfg.agent.name == "td3" else 0)
+    _at_least("torch_threads", cfg.torch_threads, 1)
+    _at_least("keep_every", cfg.keep_every, 0)
+    _at_least("scale.eval_every", cfg.scale.eval_every, 1)
+    _at_least("scale.eval_episodes", cfg.scale.eval_episodes, 1)
+    _at_least("scale.learning_starts", cfg.scale.learning_starts, 0)
+    _at_least("eval_seed_base", cfg.eval_seed_base, 0)
+    _at_least("final_seed_base", cfg.final_seed_base, 0)
+    if cfg.agent.td3 is not None:
+        _at_least("agent.td3.batch_size", cfg.agent.td3.batch_size, 1)
+        _at_least("agent.td3.buffer_size", cfg.agent.td3.buffer_size, 1)
+    for i, fe in enumerate(cfg.final_evals):
+        _at_least(f"final_evals[{i}].episodes", fe.episodes, 1)
+        _at_least(f"final_evals[{i}].series", fe.series, 0)
+    if not cfg.lock_wait >= 0:
+        raise _reject("lock_wait", cfg.lock_wait, "seconds ≥ 0")
     if cfg.progress not in PROGRESS:
-        raise ConfigError(f"unknown progress {cfg.progress!r}; allowed: {', '.join(PROGRESS)}")
-    if cfg.memory < 1:
-        raise ConfigError(f"memory must be ≥ 1, got {cfg.memory}")
+        raise _reject("progress", cfg.progress, ", ".join(PROGRESS))
+    if not cfg.name or "/" in cfg.name:
+        raise _reject("name", repr(cfg.name), "a non-empty folder name without '/'")
+    check_runs_dir(cfg.runs_dir)
 
 
+# ---------------------------------------------------------------------------------------------
 def env_spec(cfg: SweepConfig, disturbance: str | None = None, **extra: Any) -> dict[str, Any]:
     """The plain env spec (see sweep.rollouts) of a cell, optionally on another disturbance."""
     spec = {"env": cfg.env.name, "memory": cfg.memory, **cfg.env.kwargs}

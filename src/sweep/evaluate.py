@@ -15,6 +15,7 @@ from typing import Any
 
 from sweep.config_errors import ConfigError
 from sweep.training.final import final_evaluate, load_run_config
+from sweep.training.lock import LockHeld, RunLock
 from sweep.training.rundir import RunDir
 
 
@@ -41,7 +42,10 @@ def parse_args(argv: list[str]) -> EvaluateArgs:
             )
         typ = fields[key].type
         if typ in ("int", int):
-            values[key] = int(value)
+            try:
+                values[key] = int(value)
+            except ValueError:
+                raise ConfigError(f"{key}={value} is not allowed; allowed: an integer") from None
         elif typ in ("bool", bool):
             if value.lower() not in ("true", "false", "1", "0"):
                 raise ConfigError(f"{key} must be true or false, got {value!r}")
@@ -51,6 +55,15 @@ def parse_args(argv: list[str]) -> EvaluateArgs:
     args = EvaluateArgs(**values)
     if not args.run:
         raise ConfigError("run=<run folder or glob> is required")
+    for key, minimum in (("episodes", 1), ("series", 0), ("seed_base", 0)):
+        if getattr(args, key) < minimum:
+            raise ConfigError(
+                f"{key}={getattr(args, key)} is not allowed; allowed: an integer ≥ {minimum}"
+            )
+    if args.checkpoint != "latest" and not args.checkpoint.isdigit():
+        raise ConfigError(
+            f"checkpoint={args.checkpoint} is not allowed; allowed: latest or a step number"
+        )
     return args
 
 
@@ -63,20 +76,24 @@ def main(argv: list[str] | None = None) -> int:
         for folder in folders:
             cfg = load_run_config(RunDir(folder))
             dist = args.disturbance or cfg.disturbance.name
-            out = final_evaluate(
-                folder,
-                dist,
-                args.episodes,
-                args.series,
-                args.terminate_on_lift,
-                args.vorticity,
-                args.seed_base,
-                args.checkpoint,
-            )
+            with RunLock(folder):  # one writer per run folder, training included
+                out = final_evaluate(
+                    folder,
+                    dist,
+                    args.episodes,
+                    args.series,
+                    args.terminate_on_lift,
+                    args.vorticity,
+                    args.seed_base,
+                    args.checkpoint,
+                )
             print(f"wrote {out}/episodes.csv ({args.episodes} episodes on {dist})")
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except LockHeld as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 3
     return 0
 
 

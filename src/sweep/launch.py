@@ -9,6 +9,7 @@ the command line (lists such as ``seed=0-4,7`` expand to explicit values).
 from __future__ import annotations
 
 import logging
+import os
 import re
 import shlex
 import sys
@@ -64,16 +65,41 @@ def expand_ranges(argv: list[str]) -> list[str]:
 
 register()
 
+#: Exit codes: 2 a rejected value (nothing started), 3 the run folder is held by another launch.
+EXIT_CONFIG, EXIT_LOCKED = 2, 3
+
+
+def _fail(exc: BaseException, code: int) -> None:
+    """One line on stderr and exit ``code``; the full traceback with HYDRA_FULL_ERROR=1."""
+    if os.environ.get("HYDRA_FULL_ERROR") == "1":
+        raise exc
+    print(f"error: {exc}", file=sys.stderr)
+    raise SystemExit(code) from None
+
 
 @hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
 def main(cfg: DictConfig) -> float | None:
+    from hydra.types import RunMode
+
     from sweep.config import SweepConfig
+    from sweep.training.lock import LockHeld
     from sweep.training.run import run_cell
+    from sweep.training.signals import Interrupted
 
     obj: SweepConfig = OmegaConf.to_object(cfg)
     out = HydraConfig.get().runtime.output_dir
     command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    status = run_cell(obj, out, command)
+    multirun = HydraConfig.get().mode == RunMode.MULTIRUN
+    try:
+        status = run_cell(obj, out, command)
+    except (ConfigError, LockHeld) as exc:
+        if multirun:  # Hydra runs the other jobs and fails at the end
+            log.error("%s", exc)
+            raise
+        _fail(exc, EXIT_CONFIG if isinstance(exc, ConfigError) else EXIT_LOCKED)
+    except Interrupted as exc:
+        log.warning("%s: %s; status.json says interrupted, relaunch to resume", out, exc)
+        raise SystemExit(128 + exc.signum) from None
     return status.get("steps")
 
 
@@ -85,12 +111,18 @@ def hoist_multirun(argv: list[str]) -> list[str]:
 
 
 def cli(argv: list[str] | None = None) -> None:
+    from sweep.preflight import preflight
+    from sweep.training.lock import LockHeld
+
     argv = sys.argv[1:] if argv is None else argv
     try:
-        sys.argv = [sys.argv[0], *hoist_multirun(expand_ranges(argv))]
+        args = hoist_multirun(expand_ranges(argv))
+        preflight(args, CONF_DIR)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        raise SystemExit(2) from None
+        _fail(exc, EXIT_CONFIG)
+    except LockHeld as exc:
+        _fail(exc, EXIT_LOCKED)
+    sys.argv = [sys.argv[0], *args]
     main()
 
 

@@ -1,14 +1,15 @@
 """SB3 callbacks: checkpoint + evaluation, the training-episode log, and progress.
 
-They extend SB3's own ``learn`` loop (never a copy of it). Every checkpoint saves the
-model and the replay buffer, marks the checkpoint complete, then appends the evaluation
-rows, so a run killed at any instant resumes from a complete checkpoint.
+They extend SB3's own ``learn`` loop (never a copy of it). Evaluations run at fixed steps;
+resume checkpoints follow at the next rollout boundary, after every row they make final
+is on disk (:mod:`sweep.training.checkpoint`), so a run killed at any instant resumes
+exactly.
 """
 
 from __future__ import annotations
 
+import io
 import logging
-import os
 import sys
 import time
 from collections.abc import Callable
@@ -17,7 +18,15 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from sweep.training.rundir import EVAL_COLUMNS, TRAIN_COLUMNS, RunDir, append_rows
+from sweep.training import checkpoint, faults, signals
+from sweep.training.rundir import (
+    EVAL_COLUMNS,
+    TRAIN_COLUMNS,
+    RunDir,
+    append_rows,
+    atomic_write_bytes,
+    now_iso,
+)
 
 log = logging.getLogger("sweep.train")
 
@@ -34,13 +43,18 @@ class Clock:
 
 
 class CheckpointEvalCallback(BaseCallback):
-    """Every ``every`` steps: save model + replay buffer, then evaluate and append rows.
+    """Evaluations every ``every`` steps; a resume checkpoint at the next rollout boundary.
 
-    Training stops at exactly ``total`` steps (episodic ``train_freq`` would otherwise run
-    on to the end of the current episode).
+    At step N (a multiple of ``every``, or ``total``): save the evaluated policy
+    (``model_<N>.zip``), evaluate it (``evaluate(model, step) -> rows``) and append the rows.
+    At the next rollout start c ≥ N (nothing in flight but a fresh episode): flush the
+    training-episode rows, then commit the resume checkpoint at c
+    (:func:`sweep.training.checkpoint.commit`). Rows a resumed run would not redo are thus
+    always on disk before the checkpoint that makes them final. Training stops at exactly
+    ``total`` steps (episodic ``train_freq`` would otherwise run on to the episode's end).
 
-    ``evaluate(model, step) -> list[dict]`` returns the evaluation rows of one checkpoint
-    (all evaluation disturbances); ``on_checkpoint(step, rows)`` runs after they are saved.
+    A deferred pre-timeout signal (:mod:`sweep.training.signals`) forces a checkpoint at
+    the next boundary, then ``on_requeue()`` and the signal's own handler run.
     """
 
     def __init__(
@@ -52,40 +66,76 @@ class CheckpointEvalCallback(BaseCallback):
         clock: Clock,
         keep_every: int = 0,
         on_checkpoint: Callable[[int, list[dict]], None] | None = None,
+        train_log: TrainEpisodeLog | None = None,
+        lock: Any = None,
+        on_commit: Callable[[int], None] | None = None,
+        previous: int | None = None,
     ) -> None:
         super().__init__()
         self.run, self.every, self.total = run, every, total
         self.evaluate_fn, self.clock = evaluate, clock
         self.keep_every = keep_every
-        self.on_checkpoint = on_checkpoint
+        self.on_checkpoint, self.on_commit = on_checkpoint, on_commit
+        self.train_log, self.lock = train_log, lock
         self.last_step: int | None = None
+        self.pending = False
+        self.previous = previous
+
+    def _on_training_start(self) -> None:
+        signals.requeue.deferring = True
+
+    def _on_training_end(self) -> None:
+        signals.requeue.deferring = False
 
     def _on_step(self) -> bool:
-        if self.num_timesteps % self.every == 0 or self.num_timesteps == self.total:
-            self.checkpoint(self.num_timesteps)
-        return self.num_timesteps < self.total
+        step = self.num_timesteps
+        faults.hit("step", step)
+        if step % self.every == 0 or step == self.total:
+            self.checkpoint(step)
+        if signals.requeue.pending is not None:
+            self.pending = True
+        return step < self.total
+
+    def _on_rollout_start(self) -> None:
+        if self.pending:
+            self.commit(self.num_timesteps)
+        if signals.requeue.pending is not None:
+            self.run.write_status(state="interrupted", requeued=True, stopped=now_iso())
+            signals.requeue.fire()
 
     def checkpoint(self, step: int) -> list[dict]:
+        """Save and evaluate the policy at ``step``; the resume checkpoint follows."""
         run, model = self.run, self.model
-        run.checkpoints.mkdir(parents=True, exist_ok=True)
-        model.save(run.checkpoint_path(step))
-        tmp = run.checkpoints / ".replay_buffer.tmp.pkl"
-        model.save_replay_buffer(tmp)
-        os.replace(tmp, run.replay_buffer(step))
-        previous = run.latest_checkpoint()
-        # The marker commits the checkpoint; only then is the previous one dropped, so a
-        # kill at any instant leaves a model and the buffer saved with it.
-        run.mark_checkpoint(step, self.clock())
-        if previous is not None and previous != step:
-            run.replay_buffer(previous).unlink(missing_ok=True)
-            if not self._keep(previous):
-                run.checkpoint_path(previous).unlink(missing_ok=True)
+        buf = io.BytesIO()
+        model.save(buf)
+        atomic_write_bytes(run.checkpoint_path(step), buf.getvalue())
         rows = self.evaluate_fn(model, step)
         append_rows(run.evaluations, EVAL_COLUMNS, rows)
+        for old in run.saved_checkpoints():
+            if old != step and not self._keep(old):
+                run.checkpoint_path(old).unlink(missing_ok=True)
         self.last_step = step
+        self.pending = True
         if self.on_checkpoint is not None:
             self.on_checkpoint(step, rows)
         return rows
+
+    def commit(self, step: int) -> None:
+        """Commit the resume checkpoint at this rollout boundary."""
+        if self.train_log is not None:
+            self.train_log.flush()
+        if self.lock is not None and not self.lock.owned():
+            raise RuntimeError(f"{self.run.path}: lost its lock to another launch; stopping")
+        info = {
+            "wall_time": round(self.clock(), 3),
+            "episodes": 0 if self.train_log is None else self.train_log.episode,
+            "eval_step": self.last_step,
+        }
+        checkpoint.commit(self.run, step, self.model, info)
+        checkpoint.prune(self.run, {step} | ({self.previous} - {None}))
+        self.previous, self.pending = step, False
+        if self.on_commit is not None:
+            self.on_commit(step)
 
     def _keep(self, step: int) -> bool:
         return self.keep_every <= 0 or step % self.keep_every == 0

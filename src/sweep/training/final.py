@@ -42,17 +42,21 @@ def load_controller(run: RunDir, cfg: SweepConfig, checkpoint: str | int = "late
         return baseline_controller(cfg), None
     from stable_baselines3 import TD3
 
+    final = int(run.status().get("steps", cfg.total_steps))
     if checkpoint == "latest":
         if run.model.exists():
-            path, step = run.model, int(run.status().get("steps", cfg.total_steps))
+            path, step = run.model, final
         else:
-            step = run.latest_checkpoint()
-            if step is None:
-                raise ConfigError(f"{run.path} has no model.zip and no complete checkpoint yet")
+            saved = run.saved_checkpoints()
+            if not saved:
+                raise ConfigError(f"{run.path} has no model.zip and no evaluated checkpoint yet")
+            step = saved[-1]
             path = run.checkpoint_path(step)
     else:
         step = int(checkpoint)
         path = run.checkpoint_path(step)
+        if not path.exists() and step == final and run.model.exists():
+            path = run.model  # the last evaluated policy is the final model
         if not path.exists():
             have = ", ".join(map(str, run.saved_checkpoints())) or "none"
             raise ConfigError(f"no checkpoint at step {step} in {run.path}; saved: {have}")

@@ -1,0 +1,83 @@
+"""Signals during a run: stop cleanly on SIGTERM/SIGINT, checkpoint and requeue on SLURM's
+pre-timeout signal.
+
+- SIGTERM (what SLURM and most schedulers send before SIGKILL) and SIGINT (Ctrl-C) raise
+  :class:`Interrupted` in the main thread wherever it is; the run flushes its rows, writes
+  ``status.json`` as ``interrupted`` and the process exits with 128 + the signal number.
+  Every committed row and checkpoint is kept; the relaunch resumes exactly.
+- The submitit launcher asks SLURM for a warning signal ``signal_delay_s`` seconds before
+  the time limit (``SIGUSR2``, or ``$SUBMITIT_PREEMPT_SIGNAL``) and installs a handler that
+  requeues the job. While a TD3 run trains, that handler is deferred: the run takes a
+  resume checkpoint at the next rollout boundary (within one episode), writes
+  ``interrupted`` with ``requeued: true``, and only then calls submitit's handler, which
+  requeues the job and exits; the requeued job resumes from that checkpoint.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+
+class Interrupted(BaseException):  # noqa: N818 (like KeyboardInterrupt: not an error)
+    """Raised in the main thread by SIGTERM or SIGINT."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(f"stopped by {signal.Signals(signum).name}")
+        self.signum = signum
+
+
+def preempt_signal() -> int:
+    return int(getattr(signal, "SIG" + os.environ.get("SUBMITIT_PREEMPT_SIGNAL", "USR2")))
+
+
+class Requeue:
+    """A deferred pre-timeout signal: ``pending`` until :meth:`fire` passes it on."""
+
+    def __init__(self) -> None:
+        self.pending: tuple[int, Any, Callable] | None = None
+        self.deferring = False  # true while a TD3 run can take a checkpoint first
+
+    def fire(self) -> None:
+        signum, frame, handler = self.pending  # type: ignore[misc]
+        self.pending = None
+        handler(signum, frame)
+
+
+requeue = Requeue()
+
+
+@contextmanager
+def stop_on_signals() -> Iterator[Requeue]:
+    """Install the handlers for the block (main thread only; a no-op elsewhere)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield requeue
+        return
+
+    def stop(signum: int, frame: Any) -> None:
+        signal.signal(signum, signal.SIG_IGN)  # a second Ctrl-C must not cut the cleanup
+        raise Interrupted(signum)
+
+    usr = preempt_signal()
+    previous = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT, usr)}
+    submitit = previous[usr]
+
+    def defer(signum: int, frame: Any) -> None:
+        requeue.pending = (signum, frame, submitit)
+        if not requeue.deferring:
+            requeue.fire()
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
+    if callable(submitit):
+        signal.signal(usr, defer)
+    try:
+        yield requeue
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h if h is not None else signal.SIG_DFL)
+        requeue.pending, requeue.deferring = None, False
