@@ -1,0 +1,27 @@
+"""The uninterrupted reference runs, once per session."""
+
+import pytest
+
+from tests.faults import harness
+
+
+def _reference(tmp_path_factory, args, name):
+    runs = tmp_path_factory.mktemp(name)
+    r = harness.launch(args, runs)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return harness.ledger(harness.folder(runs))
+
+
+@pytest.fixture(scope="session")
+def short_ref(tmp_path_factory):
+    return _reference(tmp_path_factory, harness.SHORT, "short_ref")
+
+
+@pytest.fixture(scope="session")
+def wagner_ref(tmp_path_factory):
+    return _reference(tmp_path_factory, harness.WAGNER, "wagner_ref")
+
+
+@pytest.fixture(scope="session")
+def viscous_ref(tmp_path_factory):
+    return _reference(tmp_path_factory, harness.VISCOUS, "viscous_ref")

@@ -1,0 +1,151 @@
+"""Kill a run at chosen points and compare the relaunched run with an uninterrupted one.
+
+A *case* launches ``python -m sweep.launch`` with ``SWEEP_FAULT`` set (the process signals
+itself at that point, :mod:`sweep.training.faults`), checks how it ended, relaunches it
+without a fault and returns the folder. :func:`ledger` reads what must be equal: the
+evaluation and training-episode rows without wall times, and every tensor of the final
+model (networks, targets and Adam moments).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import zipfile
+from pathlib import Path
+
+import torch
+
+from tests.conftest import ROOT
+
+#: The Wagner smoke run of the kill harness (800 steps; evaluations every 200 steps, so
+#: three resume checkpoints and the final evaluation).
+WAGNER = (
+    "env=wagner",
+    "disturbance=smooth",
+    "obs=pressure",
+    "memory=2",
+    "scale=smoke",
+    "scale.eval_every=200",
+    "progress=off",
+    "seed=3",
+)
+#: The fast tier's shorter run (400 steps, evaluations every 100 steps).
+SHORT = (*WAGNER[:5], "scale.eval_every=100", "total_steps=400", "progress=off", "seed=3")
+VISCOUS = ("env=viscous", "disturbance=two_pulses", "obs=pressure", "scale=smoke", "seed=1")
+
+
+def launch(args, runs: Path, fault: str | None = None, timeout: float = 900, **kw):
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", "HYDRA_FULL_ERROR": "0"}
+    env.pop("SWEEP_FAULT", None)
+    if fault:
+        env["SWEEP_FAULT"] = fault
+    return subprocess.run(
+        [sys.executable, "-m", "sweep.launch", *args, f"runs_dir={runs}", *kw.get("more", ())],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+
+
+def folder(runs: Path) -> Path:
+    (d,) = [p for p in Path(runs).rglob("seed_*") if p.is_dir()]
+    return d
+
+
+def rows(path: Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return [{k: v for k, v in r.items() if k != "wall_time"} for r in csv.DictReader(f)]
+
+
+def model_tensors(path: Path) -> dict[str, torch.Tensor]:
+    out = {}
+    with zipfile.ZipFile(path) as z:
+        for name in z.namelist():
+            if name.endswith(".pth"):
+                state = torch.load(io.BytesIO(z.read(name)), weights_only=False)
+                for k, v in _flatten(state, name):
+                    out[k] = v
+    return out
+
+
+def _flatten(obj, prefix):
+    if isinstance(obj, torch.Tensor):
+        yield prefix, obj
+    elif isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from _flatten(v, f"{prefix}/{k}")
+    elif isinstance(obj, list | tuple):
+        for i, v in enumerate(obj):
+            yield from _flatten(v, f"{prefix}/{i}")
+
+
+def ledger(d: Path) -> dict:
+    return {
+        "evaluations": rows(d / "evaluations.csv"),
+        "train": rows(d / "train_episodes.csv"),
+        "model": model_tensors(d / "model.zip"),
+        "status": json.loads((d / "status.json").read_text()),
+    }
+
+
+def assert_same(got: dict, ref: dict) -> None:
+    assert got["evaluations"] == ref["evaluations"]
+    assert got["train"] == ref["train"]
+    assert got["model"].keys() == ref["model"].keys()
+    for k, v in ref["model"].items():
+        assert torch.equal(got["model"][k], v), k
+    assert got["status"]["state"] == "done"
+    assert got["status"]["steps"] == ref["status"]["steps"]
+
+
+EXPECTED_RC = {"KILL": -signal.SIGKILL, "TERM": 128 + signal.SIGTERM, "INT": 128 + signal.SIGINT}
+
+
+def kill_case(args, runs: Path, fault: str) -> tuple[Path, str]:
+    """Launch with ``fault``, check the stop, relaunch; returns (folder, relaunch log)."""
+    sig = fault.split(":")[2] if fault.count(":") == 2 else "KILL"
+    first = launch(args, runs, fault)
+    assert first.returncode == EXPECTED_RC[sig], (fault, first.returncode, first.stderr[-2000:])
+    d = folder(runs)
+    if sig != "KILL":
+        st = json.loads((d / "status.json").read_text())
+        assert st["state"] == "interrupted", st
+        assert "Traceback" not in first.stderr, first.stderr[-2000:]
+    again = launch(args, runs)
+    assert again.returncode == 0, (fault, again.stderr[-3000:])
+    assert not list(d.rglob(".*.tmp")), list(d.rglob(".*.tmp"))
+    assert not list(d.glob("checkpoints/buffer_*")), "replay buffer kept after done"
+    return d, again.stdout + again.stderr
+
+
+def external_kill(args, runs: Path, delay: float) -> Path:
+    """SIGKILL from outside ``delay`` seconds after the first evaluation row appears."""
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    env.pop("SWEEP_FAULT", None)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sweep.launch", *args, f"runs_dir={runs}"],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:
+        if list(Path(runs).rglob("evaluations.csv")):
+            break
+        time.sleep(0.05)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    again = launch(args, runs)
+    assert again.returncode == 0, again.stderr[-3000:]
+    return folder(runs)
