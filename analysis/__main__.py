@@ -23,18 +23,33 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--formats", default="png,pdf", help="figure formats, comma-separated (default png,pdf)"
     )
+    parser.add_argument(
+        "--include-incomplete",
+        action="store_true",
+        help="also draw runs whose status.json is not 'done' (marked on every figure and in "
+        "summary.md); by default they are left out and listed",
+    )
     args = parser.parse_args(argv)
     formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        data = load_all(args.runs)
+        data = load_all(args.runs, include_incomplete=args.include_incomplete)
     for w in caught:
         print(f"warning: {w.message}", file=sys.stderr)
     print(
         f"analysis: {len(data.runs)} run folders under {args.runs}, experiments: "
         f"{', '.join(data.names) or 'none'}"
     )
+    if data.incomplete:
+        how = (
+            "drawn and marked (--include-incomplete)"
+            if args.include_incomplete
+            else "left out of every figure and table (--include-incomplete draws them, marked)"
+        )
+        print(f"incomplete runs ({len(data.incomplete)}), {how}:")
+        for run in data.incomplete:
+            print(f"  {run.describe()}")
     results = make_all(data, args.out, formats)
 
     written = 0

@@ -258,12 +258,33 @@ def _draw(
         return [], [f"drawing failed: {type(err).__name__}: {err}"]
 
 
+def mark_incomplete(summary, data: RunData):
+    """The summary with an ``incomplete`` column: the incomplete seeds each row includes."""
+    from .tables import SUMMARY_KEYS
+
+    keys = [k for k in SUMMARY_KEYS if k != "eval_disturbance"]
+    seeds: dict[tuple, list[str]] = {}
+    for r in data.incomplete:
+        seeds.setdefault(tuple(str(r.cell.get(k)) for k in keys), []).append(str(r.cell["seed"]))
+    summary = summary.copy()
+    summary["incomplete"] = [
+        ", ".join(f"seed {s}" for s in seeds.get(tuple(str(row[k]) for k in keys), [])) or "-"
+        for _, row in summary.iterrows()
+    ]
+    return summary
+
+
 def make_all(
     data: RunData, out: str | Path, formats: tuple[str, ...] = ("png", "pdf")
 ) -> list[Result]:
     """Draw every figure (in ``formats``) and table the runs allow into ``out``; never raises
     on missing data."""
-    out = Output(Path(out), tuple(formats))
+    note = ""
+    if data.include_incomplete and data.incomplete:
+        listed = "; ".join(r.describe() for r in data.incomplete[:4])
+        more = f" and {len(data.incomplete) - 4} more" if len(data.incomplete) > 4 else ""
+        note = f"includes incomplete runs: {listed}{more}"
+    out = Output(Path(out), tuple(formats), note)
     results = []
     for spec in FIGURES:
         files, failure = _draw(spec, data, Selector(spec.roles), out, spec.name)
@@ -279,6 +300,8 @@ def make_all(
                     results.append(Result(spec.name, files, failure, experiment=name))
     if not data.evaluations.empty:
         summary = summary_table(data.evaluations)
+        if note:
+            summary = mark_incomplete(summary, data)
         files = write_table(
             summary_text(summary), summary, out.dir, "summary", formats=("md", "csv")
         )

@@ -23,6 +23,7 @@ Unreadable files are skipped with a warning: the analysis never fails on partial
 
 from __future__ import annotations
 
+import io
 import json
 import re
 import warnings
@@ -85,10 +86,26 @@ _CELL_DIR = re.compile(
 
 @dataclass(frozen=True)
 class Run:
-    """One run folder and the cell keys of its ``config.yaml``."""
+    """One run folder, the cell keys of its ``config.yaml`` and its ``status.json``."""
 
     path: Path
     cell: dict[str, Any] = field(hash=False)
+    status: dict[str, Any] = field(default_factory=dict, hash=False, compare=False)
+
+    @property
+    def complete(self) -> bool:
+        """True when ``status.json`` says ``done`` (a finished training or baseline run)."""
+        return self.status.get("state") == "done"
+
+    def describe(self) -> str:
+        """``<cell>/seed_<s>: steps <n>/<total>, state <state>`` for listings."""
+        st = self.status
+        total = st.get("total_steps", self.cell.get("total_steps"))
+        return (
+            f"{self.cell.get('name')}/{self.path.parent.name}/{self.path.name}: "
+            f"steps {st.get('steps', '?')}/{total if total is not None else '?'}, "
+            f"state {st.get('state') or 'unknown (no readable status.json)'}"
+        )
 
     @property
     def keys(self) -> dict[str, Any]:
@@ -142,7 +159,16 @@ def find_runs(runs_dir: str | Path) -> list[Run]:
         for pattern in ("config.yaml", "status.json", "evaluations.csv", "final")
         for p in root.rglob(f"seed_*/{pattern}")
     }
-    return [Run(d, read_cell(d)) for d in sorted(dirs)]
+    return [Run(d, read_cell(d), read_status(d)) for d in sorted(dirs)]
+
+
+def read_status(path: Path) -> dict[str, Any]:
+    """``status.json`` of a run folder ({} when missing or unreadable)."""
+    try:
+        status = json.loads((path / "status.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    return status if isinstance(status, dict) else {}
 
 
 def _as_runs(runs: str | Path | Iterable[Run]) -> list[Run]:
@@ -151,7 +177,11 @@ def _as_runs(runs: str | Path | Iterable[Run]) -> list[Run]:
 
 def _read_csv(path: Path) -> pd.DataFrame | None:
     try:
-        df = pd.read_csv(path)
+        data = path.read_bytes()
+        if data and not data.endswith(b"\n"):  # a half row at the end: drop it, say so
+            warnings.warn(f"{path}: ignoring a half row at its end", stacklevel=3)
+            data = data[: data.rfind(b"\n") + 1]
+        df = pd.read_csv(io.BytesIO(data))
     except (pd.errors.EmptyDataError, pd.errors.ParserError, OSError) as err:
         warnings.warn(f"skipping {path}: {err}", stacklevel=3)
         return None
@@ -282,6 +312,9 @@ class RunData:
     evaluations: pd.DataFrame
     episodes: pd.DataFrame
     series: pd.DataFrame
+    #: runs whose status is not ``done``: left out unless ``include_incomplete``
+    incomplete: list[Run] = field(default_factory=list)
+    include_incomplete: bool = False
 
     @property
     def names(self) -> list[str]:
@@ -289,7 +322,22 @@ class RunData:
         return sorted({str(r.cell["name"]) for r in self.runs if r.cell.get("name")})
 
 
-def load_all(runs_dir: str | Path) -> RunData:
-    """Find the runs below ``runs_dir`` and load their evaluations, episodes and series."""
+def load_all(runs_dir: str | Path, include_incomplete: bool = False) -> RunData:
+    """Find the runs below ``runs_dir`` and load their evaluations, episodes and series.
+
+    Runs whose ``status.json`` does not say ``done`` (still running, killed, interrupted,
+    failed) are left out of every frame unless ``include_incomplete``; either way they are
+    listed in :attr:`RunData.incomplete`.
+    """
     runs = find_runs(runs_dir)
-    return RunData(runs, load_evaluations(runs), load_episodes(runs), load_series(runs))
+    incomplete = [r for r in runs if not r.complete]
+    if not include_incomplete:
+        runs = [r for r in runs if r.complete]
+    return RunData(
+        runs,
+        load_evaluations(runs),
+        load_episodes(runs),
+        load_series(runs),
+        incomplete,
+        include_incomplete,
+    )

@@ -137,6 +137,7 @@ class Output:
 
     dir: Path
     formats: tuple[str, ...] = ("png", "pdf")
+    note: str = ""  # printed at the foot of every figure (e.g. "includes incomplete runs")
 
 
 def save(fig, out: Output | str | Path, stem: str) -> list[Path]:
@@ -149,6 +150,8 @@ def save(fig, out: Output | str | Path, stem: str) -> list[Path]:
     fonts = logging.getLogger("fontTools")  # PDF font subsetting warns about font dates
     level = fonts.level
     fonts.setLevel(logging.ERROR)
+    if out.note:
+        fig.text(0.005, 0.005, out.note, fontsize=6, color="firebrick", ha="left", va="bottom")
     try:
         for fmt in out.formats:
             path = out.dir / f"{stem}.{fmt}"

@@ -268,7 +268,8 @@ def summary_table(evaluations: pd.DataFrame, random_state: int = 0) -> pd.DataFr
 
 def summary_text(summary: pd.DataFrame) -> pd.DataFrame:
     """Formatted summary: return 'mean ± std' and 'IQM [low, high]'."""
-    text = summary[[*SUMMARY_KEYS, "steps", "n_seeds"]].astype(str).copy()
+    extra = ["incomplete"] if "incomplete" in summary else []
+    text = summary[[*SUMMARY_KEYS, "steps", "n_seeds", *extra]].astype(str).copy()
     text["return (mean ± std)"] = [
         format_pm(m, s, 1) for m, s in zip(summary["mean"], summary["std"], strict=True)
     ]
