@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import glob
 import sys
+from pathlib import Path
 from typing import Any
 
 from sweep.config_errors import ConfigError
@@ -74,9 +75,11 @@ def main(argv: list[str] | None = None) -> int:
         if not folders:
             raise ConfigError(f"no run folder matches {args.run!r}")
         for folder in folders:
-            cfg = load_run_config(RunDir(folder))
-            dist = args.disturbance or cfg.disturbance.name
+            if not (Path(folder) / "config.yaml").is_file():
+                raise ConfigError(f"run={folder} is not a run folder (it has no config.yaml)")
             with RunLock(folder):  # one writer per run folder, training included
+                cfg = load_run_config(RunDir(folder))
+                dist = args.disturbance or cfg.disturbance.name
                 out = final_evaluate(
                     folder,
                     dist,

@@ -79,6 +79,8 @@ def check(
     old_total, new_total = int(stored.get("total_steps", 0)), int(new.get("total_steps", 0))
     td3 = new.get("agent", {}).get("name") == "td3"
     if diffs:
+        if new_total != old_total:
+            diffs.insert(0, f"total_steps={old_total} (now {new_total})")
         raise ConfigError(
             f"{folder} holds a run with other training settings: "
             + ", ".join(diffs[:8])

@@ -1,0 +1,47 @@
+"""Acceptance 4: a run folder holds one run; a larger budget continues it exactly."""
+
+import json
+
+from tests.faults import harness
+
+# 200 steps with learning_starts 200: no gradient step, seconds per launch.
+TINY = (*harness.SHORT[:5], "scale.eval_every=100", "progress=off", "seed=2")
+
+
+def _state(d):
+    return json.loads((d / "status.json").read_text()), (d / "config.yaml").read_text()
+
+
+def test_other_scale_into_the_same_folder_is_refused(tmp_path):
+    assert harness.launch(TINY, tmp_path, more=["total_steps=200"]).returncode == 0
+    d = harness.folder(tmp_path)
+    before = _state(d)
+    r = harness.launch((*TINY[:4], "scale=quick", *TINY[6:]), tmp_path)
+    assert r.returncode == 2, r.stderr[-2000:]
+    (line,) = r.stderr.strip().splitlines()
+    assert "scale.name=smoke (now quick)" in line and "total_steps=200 (now 50000)" in line
+    assert "name=" in line and "runs_dir=" in line and str(d) in line
+    assert _state(d) == before  # still done at 200 steps, config.yaml unchanged
+    shorter = harness.launch(TINY, tmp_path, more=["total_steps=100"])
+    assert shorter.returncode == 2 and "total_steps=100 is shorter" in shorter.stderr
+    longer = harness.launch(TINY, tmp_path, more=["total_steps=300"])
+    assert longer.returncode == 2 and "keep_replay_buffer=true" in longer.stderr
+    assert _state(d) == before
+
+
+def test_larger_total_steps_continues_to_exactly_the_longer_run(tmp_path):
+    longer = ["total_steps=400"]
+    ref = harness.launch(TINY, tmp_path / "ref", more=longer)
+    assert ref.returncode == 0, ref.stderr[-2000:]
+    runs = tmp_path / "ext"
+    first = harness.launch(TINY, runs, more=["total_steps=300", "keep_replay_buffer=true"])
+    assert first.returncode == 0, first.stderr[-2000:]
+    d = harness.folder(runs)
+    assert list(d.glob("checkpoints/buffer_*.npz"))  # kept to allow the continuation
+    r = harness.launch(TINY, runs, more=longer)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "continue to total_steps=400" in r.stdout + r.stderr
+    harness.assert_same(harness.ledger(d), harness.ledger(harness.folder(tmp_path / "ref")))
+    status, config = _state(d)
+    assert status["total_steps"] == 400 and "total_steps: 400" in config
+    assert "keep_replay_buffer: false" in config and not list(d.glob("checkpoints/buffer_*"))
