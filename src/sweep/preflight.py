@@ -122,7 +122,8 @@ def preflight(argv: list[str], conf_dir: str) -> int:
 
         if multirun:
             first = composed([_first(o) for o in overrides])
-            jobs = _jobs(overrides, OmegaConf.to_container(first.hydra.sweeper.params))
+            params = first.hydra.sweeper.get("params")
+            jobs = _jobs(overrides, {} if params is None else OmegaConf.to_container(params))
         else:
             jobs = [overrides]
         cache: dict[tuple[str, ...], SweepConfig] = {}
