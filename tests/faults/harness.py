@@ -53,6 +53,7 @@ def launch(args, runs: Path, fault: str | None = None, timeout: float = 900, **k
         capture_output=True,
         text=True,
         timeout=timeout,
+        preexec_fn=lambda: os.umask(0o022),  # the usual umask, whatever the caller's
     )
 
 

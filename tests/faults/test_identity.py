@@ -1,6 +1,9 @@
 """Acceptance 4: a run folder holds one run; a larger budget continues it exactly."""
 
 import json
+import stat
+
+import pytest
 
 from tests.faults import harness
 
@@ -16,6 +19,14 @@ def test_other_scale_into_the_same_folder_is_refused(tmp_path):
     assert harness.launch(TINY, tmp_path, more=["total_steps=200"]).returncode == 0
     d = harness.folder(tmp_path)
     before = _state(d)
+    # acceptance 7: modes follow the umask (0644 files, 0755 folders under 022) ...
+    for p in [d, *d.rglob("*")]:
+        mode = stat.S_IMODE(p.stat().st_mode)
+        assert mode == (0o755 if p.is_dir() else 0o644), (p, oct(mode))
+    # ... and a finished smoke run keeps no replay buffer: model.zip (the 400-300 actor,
+    # twin critics, targets and Adam moments, 6.06 MB) and under 100 kB besides
+    other = sum(p.stat().st_size for p in d.rglob("*") if p.is_file() and p.name != "model.zip")
+    assert other < 100_000 and not list(d.glob("checkpoints/*.npz"))
     r = harness.launch((*TINY[:4], "scale=quick", *TINY[6:]), tmp_path)
     assert r.returncode == 2, r.stderr[-2000:]
     (line,) = r.stderr.strip().splitlines()
@@ -29,6 +40,7 @@ def test_other_scale_into_the_same_folder_is_refused(tmp_path):
     assert _state(d) == before
 
 
+@pytest.mark.slow
 def test_larger_total_steps_continues_to_exactly_the_longer_run(tmp_path):
     longer = ["total_steps=400"]
     ref = harness.launch(TINY, tmp_path / "ref", more=longer)

@@ -24,9 +24,8 @@ KILLS = FIRST_CHECKPOINT + FINAL + AFTER_MARKER + IN_EVALUATION + RANDOM_STEPS
 TERMS = ["write:8:TERM", "eval:2:TERM", "commit:1:TERM", "write:34:TERM", "step:517:TERM"]
 
 
-@pytest.mark.parametrize(
-    "fault", ["write:8", "commit:2", "eval:3:TERM"]
-)  # buffer half-written; just after a marker; SIGTERM during an evaluation
+@pytest.mark.parametrize("fault", ["write:8", "eval:3:TERM"])
+# the buffer half-written; SIGTERM during an evaluation (the slow tier has the rest)
 def test_fast_kills_resume_exactly(tmp_path, short_ref, fault):
     d, _ = harness.kill_case(harness.SHORT, tmp_path, fault)
     harness.assert_same(harness.ledger(d), short_ref)

@@ -1,0 +1,39 @@
+"""Signals: SIGINT stops with status ``interrupted``; SLURM's pre-timeout signal under the
+submitit launcher leads to a checkpoint, then submitit's requeue, and the requeued job
+resumes exactly."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from tests.conftest import ROOT
+from tests.faults import harness
+
+
+def test_pre_timeout_signal_checkpoints_then_requeues(tmp_path, short_ref):
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", "SWEEP_FAULT": "step:150:USR2"}
+    args = [*harness.SHORT, f"runs_dir={tmp_path}"]
+    r = subprocess.run(
+        [sys.executable, "-m", "tests.faults.fake_submitit", *args],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=900,
+    )  # fmt: skip
+    assert r.returncode == 255, r.stderr[-2000:]  # submitit's sys.exit(-1)
+    assert (tmp_path / "requeued").read_text() == "SIGUSR2"
+    d = harness.folder(tmp_path)
+    st = json.loads((d / "status.json").read_text())
+    assert st["state"] == "interrupted" and st["requeued"] is True
+    marks = sorted(int(p.stem.split("_")[1]) for p in d.glob("checkpoints/checkpoint_*.json"))
+    taken = [m for m in marks if 150 <= m < 250]  # the next boundary after the signal
+    assert taken and st["steps"] == taken[0], (marks, st)
+    again = harness.launch(harness.SHORT, tmp_path)
+    assert again.returncode == 0 and f"from step {taken[0]}" in again.stdout + again.stderr
+    harness.assert_same(harness.ledger(d), short_ref)
+
+
+@pytest.mark.slow
+def test_sigint_interrupts_and_resumes(tmp_path, short_ref):
+    d, _ = harness.kill_case(harness.SHORT, tmp_path, "step:250:INT")
+    harness.assert_same(harness.ledger(d), short_ref)
