@@ -1,4 +1,5 @@
-"""``python -m analysis --runs DIR --out DIR``: every figure and table whose runs exist.
+"""``python -m analysis --runs DIR --out DIR [--include-incomplete]``: every figure and table
+whose finished runs exist (unfinished ones are listed, and drawn marked on request).
 
 Prints each file written and, for every figure or table that lacks data, the missing cells
 and the exact command that would produce them. Exits 0 on partial or no data.

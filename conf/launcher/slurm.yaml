@@ -1,6 +1,8 @@
 # @package _global_
-# A SLURM job array through submitit. Runs are resumable, so requeue on timeout is safe:
-# a requeued job resumes from its latest checkpoint.
+# A SLURM job array through submitit. Runs resume exactly, so requeue on timeout is safe:
+# signal_delay_s before the time limit SLURM sends USR2; the run takes a checkpoint at the
+# next rollout boundary (within one episode; more if an evaluation is running), then
+# submitit requeues the job (at most max_num_timeout times) and it resumes from there.
 defaults:
   - override /hydra/launcher: submitit_slurm
 hydra:
@@ -14,3 +16,4 @@ hydra:
     partition: null
     array_parallelism: 64
     max_num_timeout: 5
+    signal_delay_s: 300

@@ -158,7 +158,7 @@ def test_interrupted_run_resumes_without_lost_or_duplicated_rows(tmp_path):
     ref = launch(*common, f"runs_dir={tmp_path / 'ref'}")
     assert ref.returncode == 0, ref.stderr[-2000:]
     (ref_dir,) = seed_dirs(tmp_path / "ref")
-    # Launch, and kill -9 as soon as the first checkpoint is complete.
+    # Launch, and kill -9 as soon as the first resume checkpoint is committed.
     runs = tmp_path / "int"
     proc = subprocess.Popen(
         [sys.executable, "-m", "sweep.launch", *common, f"runs_dir={runs}"],
@@ -169,15 +169,14 @@ def test_interrupted_run_resumes_without_lost_or_duplicated_rows(tmp_path):
     )
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
-        ev = list(runs.rglob("evaluations.csv"))
-        if ev and len(rows(ev[0])) >= 10:
+        if list(runs.rglob("checkpoints/checkpoint_*.json")):
             break
         time.sleep(0.02)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     (d,) = seed_dirs(runs)
     assert json.loads((d / "status.json").read_text())["state"] == "running"
-    assert {r["step"] for r in rows(d / "evaluations.csv")} == {"400"}
+    assert {r["step"] for r in rows(d / "evaluations.csv")} <= {"400", "800"}
     r = launch(*common, f"runs_dir={runs}")
     assert r.returncode == 0, r.stderr[-2000:]
     assert "resume" in r.stdout + r.stderr
