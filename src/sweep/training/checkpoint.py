@@ -64,9 +64,12 @@ class EpisodeStart(gym.Wrapper):
         return self.env.reset(seed=seed, options=options)
 
 
-def episode_start(vec_env) -> EpisodeStart:
+def episode_start(vec_env) -> EpisodeStart | None:
+    """The :class:`EpisodeStart` wrapper inside an SB3 ``DummyVecEnv`` (None if absent)."""
     env = vec_env.envs[0]
     while not isinstance(env, EpisodeStart):
+        if not hasattr(env, "env"):
+            return None
         env = env.env
     return env
 
@@ -101,7 +104,7 @@ def capture_state(model) -> dict[str, Any]:
         "numpy_global": np.random.get_state(),  # noqa: NPY002 (SB3 samples from it)
         "torch": torch.get_rng_state(),
         "action_space": model.action_space.np_random.bit_generator.state,
-        "episode_start": dict(episode_start(model.env).start),
+        "episode_start": None if (rec := episode_start(model.env)) is None else dict(rec.start),
         "last_obs": np.array(model._last_obs, copy=True),
     }
 
@@ -113,16 +116,18 @@ def restore_state(model, state: dict[str, Any]) -> None:
     vec = model.env
     start = state["episode_start"]
     rec = episode_start(vec)
-    if start["rng"] is not None:
-        rng = np.random.Generator(np.random.PCG64())
-        rng.bit_generator.state = start["rng"]
-        rec.unwrapped._np_random = rng
-    vec._seeds = [start["seed"]]
-    vec._options = [start["options"] or {}]
-    obs = vec.reset()
-    if not np.array_equal(obs, state["last_obs"]):
-        raise RuntimeError("replaying the in-flight episode's reset gave another observation")
-    model._last_obs = obs
+    if start is not None and rec is not None:
+        if start["rng"] is not None:
+            rng = np.random.Generator(np.random.PCG64())
+            rng.bit_generator.state = start["rng"]
+            rec.unwrapped._np_random = rng
+        vec._seeds = [start["seed"]]
+        vec._options = [start["options"] or {}]
+        obs = vec.reset()
+        if not np.array_equal(obs, state["last_obs"]):
+            raise RuntimeError("replaying the in-flight episode's reset gave another observation")
+        model._last_obs = obs
+    # without the wrapper the env restarts from a fresh reset: the resume is not exact
     random.setstate(state["python_random"])
     np.random.set_state(state["numpy_global"])  # noqa: NPY002
     torch.set_rng_state(state["torch"])

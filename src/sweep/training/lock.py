@@ -93,12 +93,13 @@ class RunLock:
     def read(self) -> dict[str, Any] | None:
         """The current lock's content and ``age`` (s since its heartbeat), or None."""
         try:
-            info = json.loads(self.path.read_text())
             mtime = self.path.stat().st_mtime
+            try:
+                info = json.loads(self.path.read_text())
+            except ValueError:
+                info = {}  # half-written: judged by its age
         except FileNotFoundError:
             return None
-        except (OSError, ValueError):
-            info, mtime = {}, self.path.stat().st_mtime  # half-written: judged by its age
         info["age"] = self._fs_now() - mtime
         return info
 
