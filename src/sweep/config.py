@@ -118,7 +118,7 @@ def register() -> None:
 
 
 # ---------------------------------------------------------------------------------------------
-# Validation (issue 9): every value a launch can reject, checked before any folder exists.
+# Validation: every value a launch can reject, checked before any folder exists.
 # Each failure is one line: the key, the bad value and what is allowed.
 # ---------------------------------------------------------------------------------------------
 PROGRESS = ("auto", "bar", "log", "off")
