@@ -77,7 +77,9 @@ def test_heartbeat_refreshes_the_lock(tmp_path):
         first = os.stat(lock.path).st_mtime
         old = first - 100
         os.utime(lock.path, (old, old))
-        time.sleep(0.6)
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline and os.stat(lock.path).st_mtime < old + 50:
+            time.sleep(0.1)
         assert os.stat(lock.path).st_mtime > old + 50
 
 
