@@ -1,4 +1,5 @@
-"""``python -m analysis --runs DIR --out DIR``: every figure and table whose runs exist.
+"""``python -m analysis --runs DIR --out DIR [--include-incomplete]``: every figure and table
+whose finished runs exist (unfinished ones are listed, and drawn marked on request).
 
 Prints each file written and, for every figure or table that lacks data, the missing cells
 and the exact command that would produce them. Exits 0 on partial or no data.
@@ -23,18 +24,33 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--formats", default="png,pdf", help="figure formats, comma-separated (default png,pdf)"
     )
+    parser.add_argument(
+        "--include-incomplete",
+        action="store_true",
+        help="also draw runs whose status.json is not 'done' (marked on every figure and in "
+        "summary.md); by default they are left out and listed",
+    )
     args = parser.parse_args(argv)
     formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        data = load_all(args.runs)
+        data = load_all(args.runs, include_incomplete=args.include_incomplete)
     for w in caught:
         print(f"warning: {w.message}", file=sys.stderr)
     print(
         f"analysis: {len(data.runs)} run folders under {args.runs}, experiments: "
         f"{', '.join(data.names) or 'none'}"
     )
+    if data.incomplete:
+        how = (
+            "drawn and marked (--include-incomplete)"
+            if args.include_incomplete
+            else "left out of every figure and table (--include-incomplete draws them, marked)"
+        )
+        print(f"incomplete runs ({len(data.incomplete)}), {how}:")
+        for run in data.incomplete:
+            print(f"  {run.describe()}")
     results = make_all(data, args.out, formats)
 
     written = 0
