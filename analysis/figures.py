@@ -299,10 +299,10 @@ def make_all(
         listed = "; ".join(r.describe() for r in data.incomplete[:4])
         more = f" and {len(data.incomplete) - 4} more" if len(data.incomplete) > 4 else ""
         note = f"includes incomplete runs: {listed}{more}"
-    out = Output(Path(out), tuple(formats), note)
+    target = Output(Path(out), tuple(formats), note)
     results = []
     for spec in FIGURES:
-        files, failure = _draw(spec, data, Selector(spec.roles), out, spec.name)
+        files, failure = _draw(spec, data, Selector(spec.roles), target, spec.name)
         lines, commands = _summarize(spec.needs, data)
         results.append(Result(spec.name, files, failure + lines, commands))
     extra = [n for n in data.names if n not in CANONICAL_NAMES]
@@ -310,7 +310,7 @@ def make_all(
         for spec in FIGURES:
             if spec.per_name and spec.needs:
                 stem = f"{name}_{spec.name}"
-                files, failure = _draw(spec, data, Selector(spec.roles, name), out, stem)
+                files, failure = _draw(spec, data, Selector(spec.roles, name), target, stem)
                 if files or failure:
                     results.append(Result(spec.name, files, failure, experiment=name))
     if not data.evaluations.empty:
@@ -318,7 +318,7 @@ def make_all(
         if note:
             summary = mark_incomplete(summary, data)
         files = write_table(
-            summary_text(summary), summary, out.dir, "summary", formats=("md", "csv")
+            summary_text(summary), summary, target.dir, "summary", formats=("md", "csv")
         )
         results.append(Result("summary", files))
     else:

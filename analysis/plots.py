@@ -116,17 +116,17 @@ def clip_low(
     is marked with ▼ and its minimum written beside it."""
     ax = _axis(ax)
     finite = [np.asarray(x, float)[np.isfinite(x)] for x in samples]
-    finite = [(x, p) for x, p in zip(finite, positions, strict=True) if x.size]
-    if not finite:
+    pairs = [(x, p) for x, p in zip(finite, positions, strict=True) if x.size]
+    if not pairs:
         return ax
-    top = max(x.max() for x, _ in finite)
-    low_median = min(np.median(x) for x, _ in finite)
+    top = max(x.max() for x, _ in pairs)
+    low_median = min(np.median(x) for x, _ in pairs)
     floor = top - factor * max(top - low_median, 1e-12)
-    if min(x.min() for x, _ in finite) >= floor:
+    if min(x.min() for x, _ in pairs) >= floor:
         return ax
     margin = 0.04 * (top - floor)
     ax.set_ylim(floor - margin, top + margin)
-    for x, p in finite:
+    for x, p in pairs:
         if x.min() < floor:
             ax.plot([p], [floor], marker="v", color=BLACK, markersize=4, clip_on=False)
             ax.annotate(
@@ -207,7 +207,7 @@ def impulse_response(
     line = {"color": BLACK} | line
     steps = quantity in ("alpha_ddot", "h_ddot")
     ax.plot(t, y, drawstyle="steps-post" if steps else "default", **line)
-    marker = {"linestyle": "none", "markersize": 4, "color": RED}
+    marker: dict[str, Any] = {"linestyle": "none", "markersize": 4, "color": RED}
     if quantity == "alpha_ddot":
         ax.plot(t[1:], y[1:], marker="x", label=r"control decision at $t_k$", **marker)
     elif quantity == "c_L":

@@ -290,7 +290,7 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
             columns.append((label, rl, none))
     if not columns:
         return []
-    n_snap = max(len((rl if rl is not None else none)["t"]) for _, rl, none in columns)
+    n_snap = max(len(next(v for v in (rl, none) if v is not None)["t"]) for _, rl, none in columns)
     white = [patheffects.withStroke(linewidth=2.6, foreground=BLACK)]
     filled = None
     with plt.rc_context(PAPER_RC):

@@ -224,7 +224,7 @@ def check_runs_dir(runs_dir: str) -> None:
         ) from None
 
 
-def validate(cfg: SweepConfig, *_: Any) -> None:
+def validate(cfg: SweepConfig) -> None:
     """Every check Hydra's types cannot do, before any folder exists or any compute starts:
     ranges, options that do not fit the chosen env (naming the allowed ones), and every
     object of the cell built once. Each failure is one line: the key, the bad value and

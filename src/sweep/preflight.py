@@ -34,21 +34,6 @@ def _options(conf_dir: Path, group: str) -> list[str]:
     return sorted(p.stem for p in (conf_dir / group).glob("*.yaml"))
 
 
-def _by_env(conf_dir: Path, group: str, exclude_env: dict[str, set[str]]) -> dict[str, list[str]]:
-    """``{env: [options of group usable with env]}`` (a disturbance names its ``env``)."""
-    out: dict[str, list[str]] = {}
-    for env in _options(conf_dir, "env"):
-        names = []
-        for name in _options(conf_dir, group):
-            node = OmegaConf.load(conf_dir / group / f"{name}.yaml")
-            own = node.get("env") if isinstance(node.get("env"), str) else None
-            if (own is None or own == env) and name not in exclude_env.get(env, set()):
-                if not name.startswith("default_for_"):
-                    names.append(name)
-        out[env] = names
-    return out
-
-
 def explain(err: Exception, override_keys: dict[str, str], root: Any) -> ConfigError:
     """One line for a Hydra composition error."""
     from hydra.errors import MissingConfigException
@@ -110,8 +95,6 @@ def preflight(argv: list[str], conf_dir: str) -> int:  # noqa: C901 (one pass ov
         if key == "experiment" and value not in ("null", *_options(conf, "experiment")):
             allowed = ", ".join(_options(conf, "experiment"))
             raise ConfigError(f"experiment={value} is not an option; allowed: {allowed}")
-    disturbances = _by_env(conf, "disturbance", {})
-    agents = _by_env(conf, "agent", {"viscous": {"lqg", "lqg_designed"}})
     with initialize_config_dir(config_dir=str(conf), version_base="1.3"):
         root = compose("config")
 
@@ -124,7 +107,9 @@ def preflight(argv: list[str], conf_dir: str) -> int:  # noqa: C901 (one pass ov
         if multirun:
             first = composed([_first(o) for o in overrides])
             params = first.hydra.sweeper.get("params")
-            jobs = _jobs(overrides, {} if params is None else OmegaConf.to_container(params))
+            sweep = {} if params is None else OmegaConf.to_container(params)
+            assert isinstance(sweep, dict)
+            jobs = _jobs(overrides, {str(k): v for k, v in sweep.items()})
         else:
             jobs = [overrides]
         cache: dict[tuple[str, ...], SweepConfig] = {}
@@ -142,7 +127,7 @@ def preflight(argv: list[str], conf_dir: str) -> int:  # noqa: C901 (one pass ov
                     cfg.seed = int(seed[0].partition("=")[2])
                 except ValueError:
                     composed(list(job))  # let Hydra word the type error
-            validate(cfg, disturbances, agents)
+            validate(cfg)
             folder = Path(cfg.runs_dir) / cell_dir(cfg)
             if (folder / "config.yaml").exists():
                 check_identity(RunDir(folder), cfg, RunDir(folder).status())

@@ -70,9 +70,10 @@ class MemberRun:
         self.status = self.run.status()
         self.latest: int | None = None
         self.clock = Clock()
-        self.ckpt: CheckpointEvalCallback | None = None
-        self.episodes: TrainEpisodeLog | None = None
-        self.controller_fn: Callable[[], Any] | None = None
+        # set by start():
+        self.ckpt: CheckpointEvalCallback
+        self.episodes: TrainEpisodeLog
+        self.controller_fn: Callable[[], Any]
 
     # -- state ------------------------------------------------------------------------
     def finished(self) -> bool:
@@ -106,9 +107,9 @@ class MemberRun:
             keep_every=cfg.keep_every,
             on_checkpoint=self._on_checkpoint,
         )
-        self.ckpt.model = self.model
+        self.ckpt.model = self.model  # type: ignore[assignment]  # a stand-in for SB3's model
         self.episodes = TrainEpisodeLog(run, self.clock, episode0=len(read_csv(run.train_episodes)))
-        self.episodes.model = self.model
+        self.episodes.model = self.model  # type: ignore[assignment]
         self.status = run.write_status(
             state="running",
             steps=latest or 0,

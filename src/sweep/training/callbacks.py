@@ -132,7 +132,8 @@ class CheckpointEvalCallback(BaseCallback):
             "eval_step": self.last_step,
         }
         checkpoint.commit(self.run, step, self.model, info)
-        checkpoint.prune(self.run, {step} | ({self.previous} - {None}))
+        keep = {step} if self.previous is None else {step, self.previous}
+        checkpoint.prune(self.run, keep)
         self.previous, self.pending = step, False
         if self.on_commit is not None:
             self.on_commit(step)

@@ -12,8 +12,9 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
+from typing import Any
 
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from sweep.config import SweepConfig, env_spec
 from sweep.config_errors import ConfigError
@@ -30,8 +31,11 @@ def load_run_config(run: RunDir) -> SweepConfig:
     if not run.config.exists():
         raise ConfigError(f"{run.path} is not a run folder: it has no config.yaml")
     raw = OmegaConf.load(run.config)
+    assert isinstance(raw, DictConfig), f"{run.config} is not a mapping"
     raw.pop("cell", None)
-    return OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(SweepConfig), raw))
+    cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(SweepConfig), raw))
+    assert isinstance(cfg, SweepConfig)
+    return cfg
 
 
 def load_controller(run: RunDir, cfg: SweepConfig, checkpoint: str | int = "latest"):
@@ -106,7 +110,8 @@ def final_evaluate(
     if vorticity and all_series and "vorticity" in all_series[0]:
         import numpy as np
 
-        np.savez_compressed(out / "vorticity.npz", **all_series[0]["vorticity"])
+        snapshots: dict[str, Any] = all_series[0]["vorticity"]  # type: ignore[assignment]
+        np.savez_compressed(out / "vorticity.npz", **snapshots)
     meta = {
         "eval_disturbance": disturbance,
         "episodes": episodes,

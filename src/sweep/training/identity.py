@@ -49,8 +49,9 @@ def as_dict(cfg: Any) -> dict[str, Any]:
     """The resolved config as plain containers (a ``SweepConfig`` or a loaded mapping)."""
     node = OmegaConf.create(cfg if isinstance(cfg, dict) else cfg.to_dict())
     data = OmegaConf.to_container(node, resolve=True)
+    assert isinstance(data, dict)
     data.pop("cell", None)
-    return data
+    return {str(k): v for k, v in data.items()}
 
 
 def differences(stored: dict[str, Any], new: dict[str, Any]) -> list[str]:

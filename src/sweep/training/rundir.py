@@ -12,7 +12,7 @@ import platform
 import secrets
 import subprocess
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -134,7 +134,7 @@ def cut_half_rows(path: Path, columns: tuple[str, ...]) -> int:
     return len(data) - keep
 
 
-def append_rows(path: Path, columns: tuple[str, ...], rows: list[Mapping[str, Any]]) -> None:
+def append_rows(path: Path, columns: tuple[str, ...], rows: Sequence[Mapping[str, Any]]) -> None:
     """Append whole rows; the file is rewritten atomically so a crash never leaves half a row.
 
     A half row already at the end (damage from outside) is cut back first, with a warning,

@@ -18,7 +18,7 @@ from __future__ import annotations
 import os
 import signal
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
@@ -39,7 +39,7 @@ class Requeue:
     """A deferred pre-timeout signal: ``pending`` until :meth:`fire` passes it on."""
 
     def __init__(self) -> None:
-        self.pending: tuple[int, Any, Callable] | None = None
+        self.pending: tuple[int, Any, Any] | None = None  # (signum, frame, handler)
         self.deferring = False  # true while a TD3 run can take a checkpoint first
 
     def fire(self) -> None:
