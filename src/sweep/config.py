@@ -172,7 +172,10 @@ def validate(
             f"not env={env}; allowed: {allowed}"
         )
     if cfg.env.obs_allowed and cfg.obs.name not in cfg.env.obs_allowed:
-        raise _reject("obs", f"{cfg.obs.name} (env={env})", ", ".join(cfg.env.obs_allowed))
+        raise ConfigError(
+            f"obs={cfg.obs.name} is not available for env={env}; "
+            f"allowed: {', '.join(cfg.env.obs_allowed)}"
+        )
     if cfg.agent.name in ("lqg", "lqg_designed") and env != "wagner":
         allowed = ", ".join((agents or {}).get(env, [])) or "td3, none, proportional"
         raise ConfigError(
