@@ -9,8 +9,16 @@ FIGS    ?= figures
 .DEFAULT_GOAL := help
 .PHONY: help install test test-full lint typecheck format demo figures bench clean
 
-help: ## list the targets
+help: ## list the targets and the variables each one reads
 	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk 'BEGIN{FS=":.*?## "}{printf "  %-10s %s\n", $$1, $$2}'
+	@echo
+	@echo "Variables (make TARGET VAR=value; [..] above: the ones a target reads; every target"
+	@echo "but help and clean installs .venv first, so it reads PY too):"
+	@echo "  PY    python that creates .venv (install and every target needing it; now: $(PY))"
+	@echo "  RUNS  runs folder: demo writes RUNS/demo, figures reads RUNS (now: $(RUNS))"
+	@echo "  FIGS  figures folder: demo writes FIGS/demo, figures writes FIGS (now: $(FIGS))"
+	@echo "  e.g.  make figures RUNS=/scratch/runs FIGS=/tmp/figs"
+	@echo "Launcher help: .venv/bin/python -m sweep.launch --help"
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -19,7 +27,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q -e ".[dev]"
 	@touch $(STAMP)
 
-install: $(STAMP) ## create .venv: torch==2.13.0 (CPU) first, then the project with [dev]
+install: $(STAMP) ## create .venv: torch==2.13.0 (CPU) first, then the project with [dev]  [PY]
 
 test: lint typecheck ## lint, type check, then the fast test tier (CI runs exactly this)
 	$(BIN)/pytest -n 2 -q
@@ -38,10 +46,10 @@ format: $(STAMP) ## ruff format and autofix
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-demo: $(STAMP) ## small Wagner sweep + baselines + final evaluations + figures (≈ minutes)
+demo: $(STAMP) ## small Wagner sweep + baselines + final evaluations + figures (≈ minutes)  [RUNS FIGS]
 	$(BIN)/python -m sweep.demo --runs $(RUNS)/demo --figures $(FIGS)/demo
 
-figures: $(STAMP) ## every figure and table of the paper whose runs exist
+figures: $(STAMP) ## every figure and table of the paper whose runs exist  [RUNS FIGS]
 	$(BIN)/python -m analysis --runs $(RUNS) --out $(FIGS)
 
 bench: $(STAMP) ## benchmarks (print steps/s and ms per step; ≈ 10 minutes)

@@ -43,6 +43,7 @@ kwargs:
     steady_t_end: 5.0           # impulsive start that defines the cached steady state
     cfl_max: null               # null: the scheme's limit (2.07 on this grid)
 budget:
-  smoke: {total_steps: 200, eval_every: 100, eval_episodes: 2, learning_starts: 100}
+  # smoke: 2 episodes per checkpoint and at most 2 per final evaluation (seconds per episode)
+  smoke: {total_steps: 200, eval_every: 100, eval_episodes: 2, learning_starts: 100, final_episodes: 2}
   quick: {total_steps: 20000, eval_every: 5000, eval_episodes: 10, learning_starts: 5000}
   paper: {total_steps: 500000, eval_every: 10000, eval_episodes: 10, learning_starts: 10000}

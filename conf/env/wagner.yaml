@@ -19,6 +19,7 @@ kwargs:
   wake_c: ${fidelity.wake_c}
 # What each scale means for this env (the scale group picks one).
 budget:
-  smoke: {total_steps: 800, eval_every: 400, eval_episodes: 10, learning_starts: 200}
+  # smoke: final evaluations capped at 100 episodes (batched: about a second)
+  smoke: {total_steps: 800, eval_every: 400, eval_episodes: 10, learning_starts: 200, final_episodes: 100}
   quick: {total_steps: 50000, eval_every: 5000, eval_episodes: 10, learning_starts: 10000}
   paper: {total_steps: 1000000, eval_every: 10000, eval_episodes: 10, learning_starts: 10000}

@@ -4,3 +4,5 @@ name: paper
 eval_every: ${env.budget.paper.eval_every}
 eval_episodes: ${env.budget.paper.eval_episodes}
 learning_starts: ${env.budget.paper.learning_starts}
+# the most episodes of each final evaluation (0: as the experiment lists them)
+final_episodes: ${oc.select:env.budget.paper.final_episodes,0}

@@ -4,3 +4,5 @@ name: quick
 eval_every: ${env.budget.quick.eval_every}
 eval_episodes: ${env.budget.quick.eval_episodes}
 learning_starts: ${env.budget.quick.learning_starts}
+# the most episodes of each final evaluation (0: as the experiment lists them)
+final_episodes: ${oc.select:env.budget.quick.final_episodes,0}

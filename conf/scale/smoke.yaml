@@ -4,3 +4,5 @@ name: smoke
 eval_every: ${env.budget.smoke.eval_every}
 eval_episodes: ${env.budget.smoke.eval_episodes}
 learning_starts: ${env.budget.smoke.learning_starts}
+# the most episodes of each final evaluation (0: as the experiment lists them)
+final_episodes: ${oc.select:env.budget.smoke.final_episodes,0}

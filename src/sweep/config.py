@@ -88,6 +88,7 @@ class ScaleConf:
     eval_every: int = MISSING
     eval_episodes: int = 10
     learning_starts: int = 10_000
+    final_episodes: int = 0  # the most episodes per final evaluation (0: no cap)
 
 
 @dataclass

@@ -84,6 +84,11 @@ def resolve_config(cfg: DictConfig) -> SweepConfig:
     obj = OmegaConf.to_object(cfg)
     assert isinstance(obj, SweepConfig)
     names = set(obj.disturbance.eval) | {fe.disturbance for fe in obj.final_evals}
+    cap = obj.scale.final_episodes
+    if cap > 0:  # smoke scale: seconds per final evaluation
+        for fe in obj.final_evals:
+            fe.episodes = min(fe.episodes, cap)
+            fe.series = min(fe.series, fe.episodes)
     obj.eval_disturbances = {
         n: resolve_option(cfg, "disturbance", n) for n in sorted(names - {obj.disturbance.name})
     }
@@ -99,6 +104,11 @@ def hoist_multirun(argv: list[str]) -> list[str]:
 
 def cli(argv: list[str] | None = None) -> None:
     argv = sys.argv[1:] if argv is None else argv
+    if "--help" in argv or "-h" in argv:
+        from sweep.launch_help import help_text
+
+        print(help_text(), end="")
+        raise SystemExit(0)
     try:
         sys.argv = [sys.argv[0], *hoist_multirun(expand_ranges(argv))]
     except ConfigError as exc:

@@ -16,7 +16,7 @@ in the spec the sequential path puts the env's snapshots {x, y, t, omega, alpha}
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
@@ -51,11 +51,13 @@ def evaluate(
     terminate_on_lift: bool = False,
     series: int = 0,
     batched: bool | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> tuple[list[dict[str, Any]], list[dict[str, np.ndarray]]]:
     """Records of each episode and the time series of the first ``series`` episodes.
 
     ``batched=None`` batches the Wagner env (all episodes in one array) and runs other envs
     sequentially; ``batched=False`` forces gymnasium rollouts (the reference path).
+    ``progress(done, total)`` is called after each sequential episode (long evaluations).
     """
     seeds = [int(s) for s in seeds]
     name = split_spec(spec)[0]
@@ -63,10 +65,10 @@ def evaluate(
         batched = name == "wagner"
     if batched:
         return evaluate_batched(controller, spec, seeds, terminate_on_lift, series)
-    return evaluate_sequential(controller, spec, seeds, terminate_on_lift, series)
+    return evaluate_sequential(controller, spec, seeds, terminate_on_lift, series, progress)
 
 
-def evaluate_sequential(controller, spec, seeds, terminate_on_lift=False, series=0):
+def evaluate_sequential(controller, spec, seeds, terminate_on_lift=False, series=0, progress=None):
     """Plain gymnasium rollouts, one episode at a time."""
     env = make_env(**{**spec, "terminate_on_lift": terminate_on_lift})
     tau = env.unwrapped.params.tau
@@ -92,6 +94,8 @@ def evaluate_sequential(controller, spec, seeds, terminate_on_lift=False, series
         records.append(_record(seed, ret, length, terminated, cols, tau))
         if i < series:
             all_series.append(cols)
+        if progress is not None:
+            progress(i + 1, len(seeds))
     return records, all_series
 
 

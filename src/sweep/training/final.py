@@ -10,7 +10,9 @@ first ``series`` episodes) and ``meta.json`` under the run folder (docs/run-fold
 from __future__ import annotations
 
 import json
+import logging
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from omegaconf import OmegaConf
@@ -20,6 +22,24 @@ from sweep.config_errors import ConfigError
 from sweep.rollouts import evaluate
 from sweep.training.agents import baseline_controller
 from sweep.training.rundir import EPISODE_COLUMNS, RunDir, atomic_write_text, csv_text
+
+log = logging.getLogger("sweep.final")
+
+
+def progress_logger(label: str, every: int = 0) -> Callable[[int, int], None]:
+    """A ``progress(done, total)`` that logs one line per ``every`` episodes (default:
+    a tenth of the evaluation, at least one episode) with the elapsed time and an ETA."""
+    t0 = time.perf_counter()
+
+    def report(done: int, total: int) -> None:
+        step = every or max(1, total // 10)
+        if done % step and done != total:
+            return
+        elapsed = time.perf_counter() - t0
+        eta = elapsed / done * (total - done)
+        log.info("final %s: %d/%d episodes (%.0f s, ETA %.0f s)", label, done, total, elapsed, eta)
+
+    return report
 
 
 def final_label(disturbance: str, terminate_on_lift: bool = False) -> str:
@@ -82,7 +102,10 @@ def final_evaluate(
     if vorticity and cfg.env.name == "viscous":
         spec["record_vorticity"] = True
     t0 = time.perf_counter()
-    records, all_series = evaluate(controller, spec, seeds, terminate_on_lift, series)
+    label = f"{run.path.parent.name}/{run.path.name} {out.name}"
+    records, all_series = evaluate(
+        controller, spec, seeds, terminate_on_lift, series, progress=progress_logger(label)
+    )
     rows = [
         {
             **{k: v for k, v in r.items() if k != "seed"},
