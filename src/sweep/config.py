@@ -154,6 +154,7 @@ class SweepConfig:
     torch_threads: int = 1
     keep_every: int = 100_000  # keep the checkpoints at multiples of this (and the latest)
     progress: str = "auto"  # auto (bar on a terminal, log lines otherwise) | bar | log | off
+    logger: str = "none"  # none | tensorboard: event files in the run folder (training/tensorboard)
     final_evals: list[FinalEvalConf] = field(default_factory=list)
     eval_seed_base: int = 1_000_000
     final_seed_base: int = 2_000_000
@@ -187,6 +188,7 @@ def register() -> None:
 
 
 PROGRESS = ("auto", "bar", "log", "off")
+LOGGERS = ("none", "tensorboard")  # sweep.training.tensorboard
 
 
 def validate(cfg: SweepConfig) -> None:
@@ -203,6 +205,10 @@ def validate(cfg: SweepConfig) -> None:
         raise ConfigError(f"unknown progress {cfg.progress!r}; allowed: {', '.join(PROGRESS)}")
     if cfg.memory < 1:
         raise ConfigError(f"memory must be ≥ 1, got {cfg.memory}")
+    if cfg.logger not in LOGGERS:
+        raise ConfigError(f"unknown logger {cfg.logger!r}; allowed: {', '.join(LOGGERS)}")
+    if cfg.logger != "none" and cfg.engine.name != "sb3":
+        raise ConfigError(f"logger={cfg.logger} is written by engine=sb3 only")
     from sweep.envs import build_parts  # noqa: PLC0415 (envs import this module's callers)
 
     for name in {cfg.disturbance.name, *cfg.disturbance.eval}:

@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import Any
 
 from omegaconf import OmegaConf
-from stable_baselines3.common.logger import Logger
 
 from sweep.config import SweepConfig, cell, env_spec, validate
 from sweep.controllers import PolicyController
@@ -37,6 +36,7 @@ from sweep.training.rundir import (
     read_csv,
     truncate_rows,
 )
+from sweep.training.tensorboard import open_log
 
 log = logging.getLogger("sweep.train")
 
@@ -128,6 +128,9 @@ def _baseline(cfg: SweepConfig, run: RunDir) -> dict[str, Any]:
     truncate_rows(run.evaluations, EVAL_COLUMNS, lambda r: False)
     rows = checkpoint_rows(cfg, baseline_controller(cfg), 0, clock)
     append_rows(run.evaluations, EVAL_COLUMNS, rows)
+    tb = open_log(cfg.logger, run.path)  # logger=tensorboard: the evaluation at step 0
+    tb.log_evaluations(0, rows)
+    tb.close()
     return run.write_status(
         state="done", steps=0, wall_time=round(clock(), 3), finished_unix=time.time()
     )
@@ -154,9 +157,10 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
         model.load_replay_buffer(run.replay_buffer(latest))
         model.set_random_seed(cfg.seed + latest)  # a fresh, reproducible stream after resume
         start = latest
-    # SB3's default logger makes a folder under /tmp at every learn(); our logs are the
-    # run folder's CSV files.
-    model.set_logger(Logger(folder=None, output_formats=[]))
+    # logger=none: SB3 logs nothing (our logs are the run folder's CSV files);
+    # logger=tensorboard: SB3's scalars and ours in event files (sweep.training.tensorboard)
+    tb = open_log(cfg.logger, run.path)
+    model.set_logger(tb.sb3_logger())
     run.write_status(
         state="running",
         steps=start,
@@ -178,6 +182,7 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
     def on_checkpoint(step: int, rows: list[dict]) -> None:
         train_log.flush()
         progress.set_eval(step, rows)
+        tb.log_evaluations(step, rows)
         run.write_status(state="running", steps=step, wall_time=round(clock(), 3))
 
     ckpt = CheckpointEvalCallback(
@@ -197,18 +202,20 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str) -> dict[str,
         if total > start:
             model.learn(
                 total - start,
-                callback=[train_log, ckpt, progress],
+                callback=[train_log, ckpt, progress, *tb.callbacks()],
                 reset_num_timesteps=latest is None,
                 progress_bar=False,
             )
     except BaseException as exc:
         train_log.flush()
+        tb.close()
         state = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
         run.write_status(
             state=state, wall_time=round(clock(), 3), error=f"{type(exc).__name__}: {exc}"
         )
         raise
     train_log.flush()
+    tb.close()
     model.save(run.model)
     rate = (model.num_timesteps - start) / max(time.perf_counter() - t_start, 1e-9)
     log.info("%s done: %d steps (%.0f steps/s this launch)", label, model.num_timesteps, rate)
