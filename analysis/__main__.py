@@ -1,7 +1,8 @@
 """``python -m analysis --runs DIR --out DIR``: every figure and table whose runs exist.
 
-Prints each file written and, for every figure or table that lacks data, the missing cells
-and the exact command that would produce them. Exits 0 on partial or no data.
+Prints a short summary: one line per figure or table drawn, one line per figure lacking
+data with the command that would produce it (``-v``: each file written and every missing
+cell). Exits 0 on partial or no data.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pathlib import Path
 
 from .figures import make_all
 from .load import load_all
+from .report import report
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -22,6 +24,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
     parser.add_argument(
         "--formats", default="png,pdf", help="figure formats, comma-separated (default png,pdf)"
+    )
+    parser.add_argument(
+        "-v", "--verbose", action="store_true", help="list every file and every missing cell"
     )
     args = parser.parse_args(argv)
     formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
@@ -37,24 +42,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     results = make_all(data, args.out, formats)
 
-    written = 0
-    for r in results:
-        title = r.figure if r.experiment is None else f"{r.figure} [{r.experiment}]"
-        state = "drawn" if r.files else "not drawn"
-        if r.files and r.missing:
-            state = "drawn from partial data"
-        print(f"\n{title}: {state}")
-        for path in r.files:
-            print(f"  wrote {path}")
-        written += len(r.files)
-        if r.missing:
-            print("  missing:")
-            for line in r.missing:
-                print(f"    {line}")
-            for command in r.commands:
-                print(f"  produce with: {command}")
-    incomplete = sum(bool(r.missing) for r in results)
-    print(f"\nanalysis: wrote {written} files to {args.out}; {incomplete} figures/tables lack data")
+    print("\n".join(report(results, args.runs, args.out, args.verbose)))
     return 0
 
 

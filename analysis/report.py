@@ -84,13 +84,14 @@ def _short(results: Sequence[Result], runs_dir: str | None, out: Path) -> list[s
     return lines
 
 
-def report(
-    results: Sequence[Result], runs: Path, out: Path, verbose: bool = False
-) -> list[str]:
+def report(results: Sequence[Result], runs: Path, out: Path, verbose: bool = False) -> list[str]:
     """The lines printed after drawing: the short summary, or the details with ``verbose``."""
     runs_dir = runs_dir_of(runs)
     lines = _detailed(results, runs_dir) if verbose else _short(results, runs_dir, out)
     written = sum(len(r.files) for r in results)
     incomplete = sum(bool(r.missing) for r in results)
-    lines += ["", f"analysis: wrote {written} files to {out}; {incomplete} figures/tables lack data"]
+    lines += [
+        "",
+        f"analysis: wrote {written} files to {out}; {incomplete} figures/tables lack data",
+    ]
     return lines

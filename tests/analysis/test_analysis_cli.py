@@ -15,7 +15,7 @@ from . import fixture_runs as fx
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_partial_data(run_tree, tmp_path):
+def partial_tree(run_tree, tmp_path):
     runs = tmp_path / "runs"
     for seed in (0, 1):  # two seeds of one training-curve cell
         src = fx.run_dir(run_tree, "wagner_curves", "wagner", "smooth", "pressure", 2, "td3", seed)
@@ -26,13 +26,22 @@ def test_partial_data(run_tree, tmp_path):
     fresh = fx.write_run(runs, "wagner_curves", "wagner", "smooth", "no_wake", 1, "td3", 0)
     (fresh / "evaluations.csv").write_text("step,eval_disturbance,episode_seed,return\n")
     (fresh / "config.yaml").write_text("cell: [unclosed\n")
-    out = tmp_path / "figures"
+    return runs
 
+
+def analyse(runs, out, *flags):
     proc = subprocess.run(
-        [sys.executable, "-m", "analysis", "--runs", str(runs), "--out", str(out)],
+        [sys.executable, "-m", "analysis", "--runs", str(runs), "--out", str(out), *flags],
         cwd=ROOT, capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_partial_data(run_tree, tmp_path):
+    runs = partial_tree(run_tree, tmp_path)
+    out = tmp_path / "figures"
+    proc = analyse(runs, out, "-v")
     log = proc.stdout
     written = {p.name for p in out.iterdir()}
     assert {
@@ -57,9 +66,46 @@ def test_partial_data(run_tree, tmp_path):
         assert "missing:" in block, spec.name
         for need in spec.needs:
             if need.experiment not in ("wagner_curves", "wagner_baselines"):
-                assert f"produce with: {need.command}" in block, spec.name
+                assert f"produce with: {need.command} runs_dir={runs}" in block, spec.name
     assert "drawing failed" not in log
     summary = (out / "summary.md").read_text()
     assert (
         "| wagner_curves | wagner | smooth | pressure | 2 | td3 | smooth | 120000 | 2 |" in summary
     )
+
+
+def test_short_summary_one_line_per_figure(run_tree, tmp_path):
+    """Without -v: one line per figure drawn, one per figure lacking data (with its
+    commands, carrying this --runs as runs_dir), no per-cell details."""
+    runs = partial_tree(run_tree, tmp_path)
+    out = tmp_path / "figures"
+    log = analyse(runs, out).stdout
+    lines = log.splitlines()
+    assert "missing:" not in log and "seeds 2-9" not in log  # the details need -v
+    lacking = [ln for ln in lines if " missing" in ln and ln.startswith("  ")]
+    drawn = lines[lines.index(next(ln for ln in lines if ln.startswith("drawn ("))) + 1 :]
+    drawn = drawn[: drawn.index("")]
+    incomplete = 0
+    for spec in figures.FIGURES:
+        mine = [ln for ln in lacking if ln.split()[0] == spec.name]
+        if spec.name == "wagner_step_response":
+            assert not mine
+            continue
+        (line,) = mine  # exactly one line per figure lacking data
+        incomplete += 1
+        commands = {n.command for n in spec.needs}
+        for command in commands:
+            assert f"{command} runs_dir={runs}" in line, line
+    assert any(ln.split()[0] == "wagner_training_curves" and "partial" in ln for ln in drawn)
+    assert any(ln.split()[0] == "summary" for ln in drawn)
+    assert f"{incomplete} figures/tables lack data" in lines[-1]
+    assert len(lines) < 2 * len(figures.FIGURES) + 10  # short: not one line per cell
+
+
+def test_default_runs_folder_adds_no_runs_dir():
+    from analysis.report import runs_dir_of, with_runs_dir
+
+    cmd = "python -m sweep.launch experiment=wagner_baselines -m"
+    assert with_runs_dir(cmd, runs_dir_of(Path("runs"))) == cmd
+    assert with_runs_dir(cmd, "/data/runs") == cmd + " runs_dir=/data/runs"
+    assert with_runs_dir(cmd + " runs_dir=x", "/data/runs") == cmd + " runs_dir=x"
