@@ -23,7 +23,7 @@ from . import viscous_figures as vf
 from . import wagner_figures as wf
 from .load import RunData
 from .registry import SEEDS_0_9, Need, Output, Selector, missing
-from .tables import summary_table, summary_text, write_table
+from .tables import SUMMARY_HEADING, summary_table, summary_text, write_table
 
 Draw = Callable[[RunData, Selector, Output, str], list[Path]]
 
@@ -295,8 +295,9 @@ def make_all(
     if not data.evaluations.empty:
         summary = summary_table(data.evaluations)
         files = write_table(
-            summary_text(summary), summary, out.dir, "summary", formats=("md", "csv")
-        )
+            summary_text(summary), summary, out.dir, "summary", formats=("md", "csv"),
+            heading=SUMMARY_HEADING,
+        )  # fmt: skip
         results.append(Result("summary", files))
     else:
         results.append(Result("summary", [], ["no evaluations.csv with rows under the runs"]))

@@ -1,9 +1,11 @@
 """Plot primitives: each draws on ``ax`` (a new axis when None) and returns it; none saves.
 
-- :func:`training_curve`: μ̃(s) with a shaded band μ̃ ± σ̃ (:func:`analysis.metrics.training_curve`);
+- :func:`training_curve`: μ̃(s) with a shaded band μ̃ ± σ̃ (:func:`analysis.metrics.training_curve`
+  ; :data:`CURVE_CAPTION` states it in each figure); :func:`step_axis`: plain step ticks
+  with k/M suffixes;
 - :func:`boxplot`: boxes of samples with whiskers at the minimum and maximum
   (``whis=(0, 100)``, the paper's convention, not matplotlib's 1.5·IQR); :func:`clip_low`
-  cuts the axis above far-out minima and labels them;
+  cuts the axis above far-out minima and whole diverged boxes, and labels them;
 - :func:`time_series`: one quantity of one recorded episode vs t (α̈ piecewise constant);
 - :func:`step_response`: Jones' unit step response, Φ(t) overlaid on c_L,cir;
 - :func:`impulse_response`: one quantity of an output-feedback impulse response, with the
@@ -25,6 +27,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.axes import Axes
+from matplotlib.ticker import FuncFormatter, MaxNLocator
 from numpy.typing import ArrayLike
 
 from . import jones
@@ -42,6 +45,28 @@ VORTICITY_COLORS = (
     (0.40, 0.0, 0.05),
 )
 """Fill colours of the bands between consecutive levels (negative blue, positive red)."""
+
+
+CURVE_CAPTION = (
+    "line: mean over seeds (each seed's mean over its evaluation episodes), trailing average "
+    "over 10 checkpoints\nband: ± 1 s.d. over seeds, same average"
+)
+"""What :func:`training_curve` draws with ``smooth=True`` and ``window=10``."""
+
+
+def step_label(x: float, _pos: object = None) -> str:
+    """Plain step ticks: 0, 500, 20k, 1.5M (never an offset or ×10ⁿ factor)."""
+    for scale, suffix in ((1e6, "M"), (1e3, "k")):
+        if abs(x) >= scale:
+            return f"{x / scale:.4g}{suffix}"
+    return f"{x:.4g}"
+
+
+def step_axis(ax: Axes) -> Axes:
+    """Environment steps on the x axis with :func:`step_label` ticks."""
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10], integer=True))
+    ax.xaxis.set_major_formatter(FuncFormatter(step_label))
+    return ax
 
 
 def _axis(ax: Axes | None) -> Axes:
@@ -104,6 +129,21 @@ def boxplot(
     return ax
 
 
+def robust_floor(
+    samples: Sequence[np.ndarray], factor: float = 3.0, diverged: float = 5.0
+) -> float:
+    """The lowest return an axis shows: x_max − factor·(x_max − lowest median), where the
+    lowest median is taken over the boxes that did not diverge. A box diverged when its
+    median lies below x_max − diverged·S, S = x_max − median of the boxes' lower quartiles
+    (a robust spread of the boxes): one unstable policy cannot set the range."""
+    top = max(x.max() for x in samples)
+    medians = np.array([np.median(x) for x in samples])
+    spread = max(top - float(np.median([np.percentile(x, 25) for x in samples])), 1e-12)
+    kept = medians[medians >= top - diverged * spread]
+    low_median = kept.min() if kept.size else medians.min()
+    return float(top - factor * max(top - low_median, 1e-12))
+
+
 def clip_low(
     samples: Sequence[ArrayLike],
     positions: Sequence[float],
@@ -112,25 +152,27 @@ def clip_low(
     factor: float = 3.0,
 ) -> Axes:
     """Keep far-out minima (an unstable policy) from flattening every box: the lower axis
-    limit becomes max(min x, x_max − factor·(x_max − lowest median)); each whisker cut there
-    is marked with ▼ and its minimum written beside it."""
+    limit becomes max(min x, :func:`robust_floor`); each whisker cut there is marked with ▼
+    and its minimum written beside it, with the median too when the whole box is cut."""
     ax = _axis(ax)
     finite = [np.asarray(x, float)[np.isfinite(x)] for x in samples]
     finite = [(x, p) for x, p in zip(finite, positions, strict=True) if x.size]
     if not finite:
         return ax
     top = max(x.max() for x, _ in finite)
-    low_median = min(np.median(x) for x, _ in finite)
-    floor = top - factor * max(top - low_median, 1e-12)
+    floor = robust_floor([x for x, _ in finite], factor)
     if min(x.min() for x, _ in finite) >= floor:
         return ax
     margin = 0.04 * (top - floor)
     ax.set_ylim(floor - margin, top + margin)
     for x, p in finite:
         if x.min() < floor:
+            text = f"min {x.min():.2g}"
+            if np.median(x) < floor:
+                text = f"median {np.median(x):.3g}, " + text
             ax.plot([p], [floor], marker="v", color=BLACK, markersize=4, clip_on=False)
             ax.annotate(
-                f"min {x.min():.2g}",
+                text,
                 (p, floor),
                 xytext=(0, 5),
                 textcoords="offset points",

@@ -43,12 +43,12 @@ def _title(r: Result) -> str:
 
 
 def _files(r: Result, out: Path) -> str:
-    """'wagner_boxplots.png, .pdf' (paths relative to ``out`` where they lie under it)."""
+    """'wagner_boxplots.png/.pdf' (paths relative to ``out`` where they lie under it)."""
     stems: dict[str, list[str]] = {}
     for path in r.files:
         rel = path.relative_to(out) if path.is_relative_to(out) else path
         stems.setdefault(str(rel.with_suffix("")), []).append(rel.suffix)
-    return ", ".join(stem + "{" + ",".join(sfx) + "}" for stem, sfx in stems.items())
+    return ", ".join(stem + "/".join(sfx) for stem, sfx in stems.items())
 
 
 def _detailed(results: Sequence[Result], runs_dir: str | None) -> list[str]:

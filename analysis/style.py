@@ -163,6 +163,18 @@ def agent_label(agent: str, obs: str | None = None) -> str:
     return f"RL ({obs_label(obs)})" if obs else "RL"
 
 
+def rl_cell_label(series: Any) -> str:
+    """Which RL run a figure shows, from its rows' cell keys: 'RL: trained on smooth, full
+    wake, memory 2, seed 3' (empty without rows)."""
+    if series is None or len(series) == 0:
+        return ""
+    row = series.iloc[0]
+    return (
+        f"RL: trained on {disturbance_label(str(row['disturbance']))}, "
+        f"{obs_label(str(row['obs']))}, memory {int(row['memory'])}, seed {int(row['seed'])}"
+    )
+
+
 def agent_style(agent: str) -> dict[str, Any]:
     """Line properties (color, linestyle, linewidth) of a controller, as in the paper."""
     gain = gain_of(agent)

@@ -172,14 +172,18 @@ def write_table(
     stem: str,
     latex_headers: Sequence[str] | None = None,
     formats: Sequence[str] = ("md", "tex", "csv"),
+    heading: str = "",
 ) -> list[Path]:
     """Write ``<stem>.md`` and ``.tex`` from the formatted ``text`` frame and ``<stem>.csv``
-    from the ``numbers`` frame; return the paths written."""
+    from the ``numbers`` frame; return the paths written. ``heading`` (Markdown) goes
+    above the Markdown table."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []
     if "md" in formats:
-        (p := out / f"{stem}.md").write_text(to_markdown(text))
+        (p := out / f"{stem}.md").write_text(
+            (heading + "\n\n" if heading else "") + to_markdown(text)
+        )
         written.append(p)
     if "tex" in formats:
         (p := out / f"{stem}.tex").write_text(to_latex(text, latex_headers))
@@ -276,6 +280,17 @@ def summary_table(evaluations: pd.DataFrame, random_state: int = 0) -> pd.DataFr
             | {"std": ms["std"], "iqm": point, "iqm_low": lo, "iqm_high": hi}
         )
     return pd.DataFrame(records)
+
+
+SUMMARY_HEADING = (
+    "# Checkpoint evaluations: the last checkpoint of each run\n\n"
+    "Per cell and evaluation disturbance: the episodes of each run's last checkpoint "
+    "evaluation (`evaluations.csv`, deterministic, lift termination on as in training; "
+    "`steps` is that checkpoint, a range when seeds differ). Each seed's mean return, then "
+    "the mean ± std and the IQM [95 % bootstrap CI] over seeds; final evaluations "
+    "(`final/`) are not in this table. Training-curve figures plot a 10-checkpoint trailing "
+    "average of the same mean, so their last value differs from `mean` here."
+)
 
 
 def summary_text(summary: pd.DataFrame) -> pd.DataFrame:

@@ -33,6 +33,7 @@ from .style import (
     obs_color,
     obs_label,
     obs_order,
+    rl_cell_label,
 )
 from .tables import TABLE_METRICS, viscous_table, viscous_table_text, write_table
 from .wagner_figures import _episode, _letter, best_rl_series
@@ -72,7 +73,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                 )
             ax.set_title(f"{_letter(j)} trained on {disturbance_label(dist)}")
             ax.set_xlabel(LABELS["step"])
-            ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+            plots.step_axis(ax)
         axes[0, 0].set_ylabel(LABELS["return"])
         obs_present = present
         evd_present = [d for d in PULSES if (ev["eval_disturbance"] == d).any()]
@@ -80,7 +81,14 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
         handles += [Line2D([], [], color=BLACK, linestyle=PULSE_LINESTYLES[d]) for d in evd_present]
         texts = [obs_label(o) for o in obs_present]
         texts += [f"eval. {disturbance_label(d)}" for d in evd_present]
-        fig.legend(handles, texts, loc="outside upper center", ncols=len(handles))
+        fig.legend(
+            handles,
+            texts,
+            loc="outside upper center",
+            ncols=len(handles),
+            title=plots.CURVE_CAPTION,
+            title_fontsize="x-small",
+        )
         return save(fig, out, stem)
 
 
@@ -256,7 +264,9 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
                 style = agent_style(agent)
                 for i, q in enumerate(("alpha_ddot", "alpha", "c_L")):
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
-            axes[0, j].set_title(f"{_letter(j)} {disturbance_label(label)} episode")
+            rl_cell = rl_cell_label(dict(lines).get("td3"))  # which RL run this column shows
+            title = f"{_letter(j)} {disturbance_label(label)} episode"
+            axes[0, j].set_title(title + (f"\n{rl_cell}" if rl_cell else ""))
             axes[-1, j].set_xlabel(LABELS["t"])
         handles, texts = axes[-1, 0].get_legend_handles_labels()
         fig.legend(handles, texts, loc="outside upper center", ncols=len(texts))

@@ -32,6 +32,7 @@ from .style import (
     obs_color,
     obs_label,
     obs_order,
+    rl_cell_label,
 )
 
 WAGNER_DISTURBANCES = ("smooth", "impulsive")
@@ -79,9 +80,14 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             axes[1, j].set_xlabel(LABELS["step"])
             for i, value in enumerate(("length", "return")):
                 axes[i, j].set_ylabel(LABELS[value])
-                axes[i, j].ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+                plots.step_axis(axes[i, j])
         fig.legend(
-            handles.values(), handles.keys(), loc="outside upper center", ncols=min(3, len(handles))
+            handles.values(),
+            handles.keys(),
+            loc="outside upper center",
+            ncols=min(3, len(handles)),
+            title=plots.CURVE_CAPTION,
+            title_fontsize="x-small",
         )
         return save(fig, out, stem)
 
@@ -198,7 +204,9 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
                 style = agent_style(agent)
                 for i, q in enumerate(quantities[1:], start=1):
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
-            axes[0, j].set_title(f"{_letter(j)} {disturbance_label(dist)} disturbance")
+            rl_cell = rl_cell_label(dict(lines).get("td3"))  # which RL run this column shows
+            title = f"{_letter(j)} {disturbance_label(dist)} disturbance"
+            axes[0, j].set_title(title + (f"\n{rl_cell}" if rl_cell else ""))
             axes[-1, j].set_xlabel(LABELS["t"])
         handles, texts = axes[-1, 0].get_legend_handles_labels()
         fig.legend(handles, texts, loc="outside upper center", ncols=len(texts))
