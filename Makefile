@@ -46,8 +46,8 @@ format: $(STAMP) ## ruff format and autofix
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-demo: $(STAMP) ## small Wagner sweep + baselines + final evaluations + figures (≈ minutes)  [RUNS FIGS]
-	$(BIN)/python -m sweep.demo --runs $(RUNS)/demo --figures $(FIGS)/demo
+demo: $(STAMP) ## small Wagner sweep + baselines + final evaluations + figures (≈ 1–2 min after install)  [RUNS FIGS]
+	$(BIN)/python -m sweep.demo --runs $(RUNS) --figures $(FIGS)/demo
 
 figures: $(STAMP) ## every figure and table of the paper whose runs exist  [RUNS FIGS]
 	$(BIN)/python -m analysis --runs $(RUNS) --out $(FIGS)

@@ -1,6 +1,9 @@
 """``make demo``: a small sweep, its baselines, final evaluations and every figure it allows.
 
-    python -m sweep.demo [--runs runs/demo] [--figures figures/demo]
+    python -m sweep.demo [--runs runs] [--figures figures/demo]
+
+Every run goes to ``<runs>/demo/<cell>/seed_<n>`` (the experiment name ``demo``, the
+impulse response included), and ``analysis`` reads ``<runs>/demo``.
 
 1. TD3 at smoke scale on the Wagner env: observation sets no_wake and pressure, memory 2,
    seeds 0 and 1, one job per core (joblib);
@@ -28,7 +31,7 @@ def step(title: str, args: list[str]) -> None:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", default="runs/demo", help="runs_dir of the demo sweep")
+    ap.add_argument("--runs", default="runs", help="runs_dir: the demo writes <runs>/demo/")
     ap.add_argument("--figures", default="figures/demo", help="where figures are written")
     args = ap.parse_args()
     py = sys.executable
@@ -63,16 +66,24 @@ def main() -> int:
         )
         step(
             "impulse response with LQG output feedback",
-            [py, "-m", "sweep.launch", "experiment=wagner_responses", f"runs_dir={args.runs}"],
+            [
+                py,
+                "-m",
+                "sweep.launch",
+                "experiment=wagner_responses",
+                "name=demo",
+                f"runs_dir={args.runs}",
+            ],
         )
         step(
-            "figures and tables", [py, "-m", "analysis", "--runs", args.runs, "--out", args.figures]
+            "figures and tables",
+            [py, "-m", "analysis", "--runs", f"{args.runs}/demo", "--out", args.figures],
         )
     except subprocess.CalledProcessError as exc:
         print(f"demo failed at: {' '.join(map(str, exc.cmd))}", file=sys.stderr)
         return exc.returncode or 1
     print(f"\nDemo done in {time.perf_counter() - t0:.0f} s.")
-    print(f"Run folders: {args.runs}/   Figures and tables: {args.figures}/")
+    print(f"Run folders: {args.runs}/demo/   Figures and tables: {args.figures}/")
     return 0
 
 
