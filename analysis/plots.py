@@ -130,15 +130,15 @@ def boxplot(
 
 
 def robust_floor(
-    samples: Sequence[np.ndarray], factor: float = 3.0, diverged: float = 5.0
+    samples: Sequence[np.ndarray], factor: float = 3.0, diverged: float = 6.0
 ) -> float:
     """The lowest return an axis shows: x_max − factor·(x_max − lowest median), where the
     lowest median is taken over the boxes that did not diverge. A box diverged when its
-    median lies below x_max − diverged·S, S = x_max − median of the boxes' lower quartiles
-    (a robust spread of the boxes): one unstable policy cannot set the range."""
+    median lies below x_max − diverged·S, S = x_max − (median of the boxes' medians), a
+    robust spread: one unstable policy cannot set the range."""
     top = max(x.max() for x in samples)
     medians = np.array([np.median(x) for x in samples])
-    spread = max(top - float(np.median([np.percentile(x, 25) for x in samples])), 1e-12)
+    spread = max(top - float(np.median(medians)), 1e-12)
     kept = medians[medians >= top - diverged * spread]
     low_median = kept.min() if kept.size else medians.min()
     return float(top - factor * max(top - low_median, 1e-12))
