@@ -1,4 +1,5 @@
-"""``python -m analysis --runs DIR --out DIR``: every figure and table whose runs exist.
+"""``python -m analysis --runs DIR --out DIR [--include-incomplete]``: every figure and table
+whose finished runs exist (unfinished ones are listed, and drawn marked on request).
 
 Prints a short summary: one line per figure or table drawn, one line per figure lacking
 data with the command that would produce it (``-v``: each file written and every missing
@@ -26,6 +27,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--formats", default="png,pdf", help="figure formats, comma-separated (default png,pdf)"
     )
     parser.add_argument(
+        "--include-incomplete",
+        action="store_true",
+        help="also draw runs whose status.json is not 'done' (marked on every figure and in "
+        "summary.md); by default they are left out and listed",
+    )
+    parser.add_argument(
         "-v", "--verbose", action="store_true", help="list every file and every missing cell"
     )
     args = parser.parse_args(argv)
@@ -33,13 +40,22 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        data = load_all(args.runs)
+        data = load_all(args.runs, include_incomplete=args.include_incomplete)
     for w in caught:
         print(f"warning: {w.message}", file=sys.stderr)
     print(
         f"analysis: {len(data.runs)} run folders under {args.runs}, experiments: "
         f"{', '.join(data.names) or 'none'}"
     )
+    if data.incomplete:
+        how = (
+            "drawn and marked (--include-incomplete)"
+            if args.include_incomplete
+            else "left out of every figure and table (--include-incomplete draws them, marked)"
+        )
+        print(f"incomplete runs ({len(data.incomplete)}), {how}:")
+        for run in data.incomplete:
+            print(f"  {run.describe()}")
     results = make_all(data, args.out, formats)
 
     print("\n".join(report(results, args.runs, args.out, args.verbose)))

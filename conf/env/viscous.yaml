@@ -29,6 +29,9 @@ kwargs:
   record_history: false
   record_vorticity: false
   vorticity_times: [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]
+  backend: numpy                # batched evaluations: numpy (one flow at a time) | torch
+  device: cpu                   # torch backend: cpu | cuda | cuda:1 …
+  dtype: float64                # torch backend: float64 | float32 (c_L within 1e-4)
   solver:                       # sweep.flow.SolverParams
     re: 200.0
     dx: 0.015                   # 3/Re

@@ -153,6 +153,8 @@ class SweepConfig:
     total_steps: int = 0
     torch_threads: int = 1
     keep_every: int = 100_000  # keep the checkpoints at multiples of this (and the latest)
+    keep_replay_buffer: bool = False  # keep the last resume checkpoint when done (to extend)
+    lock_wait: float = 0.0  # seconds to wait for a run folder another launch holds
     progress: str = "auto"  # auto (bar on a terminal, log lines otherwise) | bar | log | off
     logger: str = "none"  # none | tensorboard: event files in the run folder (training/tensorboard)
     final_evals: list[FinalEvalConf] = field(default_factory=list)
@@ -187,28 +189,83 @@ def register() -> None:
     ConfigStore.instance().store(name="sweep_schema", node=SweepConfig)
 
 
+# ---------------------------------------------------------------------------------------------
+# Validation: every value a launch can reject, checked before any folder exists.
+# Each failure is one line: the key, the bad value and what is allowed.
+# ---------------------------------------------------------------------------------------------
 PROGRESS = ("auto", "bar", "log", "off")
 LOGGERS = ("none", "tensorboard")  # sweep.training.tensorboard
 
 
+def _reject(key: str, value: Any, allowed: str) -> ConfigError:
+    return ConfigError(f"{key}={value} is not allowed; allowed: {allowed}")
+
+
+def _at_least(key: str, value: Any, minimum: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise _reject(key, value, f"an integer ≥ {minimum}")
+
+
+def check_runs_dir(runs_dir: str) -> None:
+    """``runs_dir`` must be a folder this process can create run folders in (or make)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    path = Path(runs_dir).absolute()
+    base = path
+    while not base.exists() and base != base.parent:
+        base = base.parent
+    if not base.is_dir():
+        what = "is a file" if base == path else f"is under the file {base}"
+        raise _reject("runs_dir", runs_dir, f"a folder (it {what})")
+    try:  # the only reliable test of writability (root passes os.access checks)
+        os.rmdir(tempfile.mkdtemp(prefix=".sweep-probe-", dir=base))
+    except OSError as err:
+        raise _reject(
+            "runs_dir", runs_dir, f"a folder this user can write in ({base}: {err.strerror})"
+        ) from None
+
+
+def _check_logger(cfg: SweepConfig) -> None:
+    if cfg.logger not in LOGGERS:
+        raise _reject("logger", cfg.logger, ", ".join(LOGGERS))
+    if cfg.logger != "none" and cfg.engine.name != "sb3":
+        raise ConfigError(f"logger={cfg.logger} is written by engine=sb3 only")
+
+
 def validate(cfg: SweepConfig) -> None:
-    """Cross-group checks Hydra cannot do, before any compute: options that do not fit the
-    chosen env (naming the allowed ones), ranges, and every object built once."""
+    """Every check Hydra's types cannot do, before any folder exists or any compute starts:
+    ranges, options that do not fit the chosen env (naming the allowed ones), and every
+    object of the cell built once. Each failure is one line: the key, the bad value and
+    what is allowed."""
     env = cfg.env.name
     for group in ("disturbance", "obs", "agent"):
         getattr(cfg, group).check_fits(env)
-    if cfg.agent.trained and cfg.total_steps < 1:
-        raise ConfigError(
-            f"total_steps must be ≥ 1 for agent={cfg.agent.name}, got {cfg.total_steps}"
-        )
+    _at_least("memory", cfg.memory, 1)
+    _at_least("seed", cfg.seed, 0)
+    _at_least("total_steps", cfg.total_steps, 1 if cfg.agent.trained else 0)
+    _at_least("torch_threads", cfg.torch_threads, 1)
+    _at_least("keep_every", cfg.keep_every, 0)
+    _at_least("scale.eval_every", cfg.scale.eval_every, 1)
+    _at_least("scale.eval_episodes", cfg.scale.eval_episodes, 1)
+    _at_least("scale.learning_starts", cfg.scale.learning_starts, 0)
+    _at_least("eval_seed_base", cfg.eval_seed_base, 0)
+    _at_least("final_seed_base", cfg.final_seed_base, 0)
+    if cfg.agent.trained:
+        for key in ("batch_size", "buffer_size"):
+            _at_least(f"agent.{key}", cfg.agent.params.get(key, 1), 1)
+    for i, fe in enumerate(cfg.final_evals):
+        _at_least(f"final_evals[{i}].episodes", fe.episodes, 1)
+        _at_least(f"final_evals[{i}].series", fe.series, 0)
+    if not cfg.lock_wait >= 0:
+        raise _reject("lock_wait", cfg.lock_wait, "seconds ≥ 0")
     if cfg.progress not in PROGRESS:
-        raise ConfigError(f"unknown progress {cfg.progress!r}; allowed: {', '.join(PROGRESS)}")
-    if cfg.memory < 1:
-        raise ConfigError(f"memory must be ≥ 1, got {cfg.memory}")
-    if cfg.logger not in LOGGERS:
-        raise ConfigError(f"unknown logger {cfg.logger!r}; allowed: {', '.join(LOGGERS)}")
-    if cfg.logger != "none" and cfg.engine.name != "sb3":
-        raise ConfigError(f"logger={cfg.logger} is written by engine=sb3 only")
+        raise _reject("progress", cfg.progress, ", ".join(PROGRESS))
+    if not cfg.name or "/" in cfg.name:
+        raise _reject("name", repr(cfg.name), "a non-empty folder name without '/'")
+    check_runs_dir(cfg.runs_dir)
+    _check_logger(cfg)
     from sweep.envs import build_parts  # noqa: PLC0415 (envs import this module's callers)
 
     for name in {cfg.disturbance.name, *cfg.disturbance.eval}:
@@ -237,6 +294,7 @@ def env_kwargs(cfg: SweepConfig) -> dict[str, Any]:
     return kw
 
 
+# ---------------------------------------------------------------------------------------------
 def env_spec(cfg: SweepConfig, disturbance: str | None = None, **extra: Any) -> dict[str, Any]:
     """The plain env spec (see sweep.rollouts) of a cell, optionally on another disturbance:
     ``{env, memory, disturbance: node, obs: node, **env constants}``."""

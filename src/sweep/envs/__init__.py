@@ -6,7 +6,9 @@ one: ``disturbance`` and ``obs`` are option names of ``conf/disturbance`` and ``
 (resolved with the env's and ``fidelity``'s defaults), config nodes with a ``_target_``,
 or built objects; ``kwargs`` are the env's constants (:class:`WagnerEnvParams`,
 :class:`sweep.envs.viscous.ViscousEnvParams`). Gymnasium ids ``sweep/Wagner-v0`` and
-``sweep/Viscous-v0`` (memory 4 by default) take the same arguments.
+``sweep/Viscous-v0`` (memory 4 by default) take the same arguments;
+``gymnasium.make_vec("sweep/Viscous-v0", num_envs=B, vectorization_mode="vector_entry_point",
+**kwargs)`` gives the batched :class:`sweep.envs.viscous_vector.ViscousVectorEnv` (torch).
 """
 
 from __future__ import annotations
@@ -127,11 +129,20 @@ def _viscous_entry(memory: int = 4, **kwargs: Any) -> gym.Env:
     return make_env("viscous", memory=memory, **kwargs)
 
 
+def _viscous_vector_entry(num_envs: int, memory: int = 4, **kwargs):
+    from sweep.envs.viscous_vector import ViscousVectorEnv  # noqa: PLC0415 (torch)
+
+    return ViscousVectorEnv(num_envs, memory=memory, **kwargs)
+
+
 if "sweep/Wagner-v0" not in gym.registry:
     gym.register("sweep/Wagner-v0", entry_point="sweep.envs:_wagner_entry", max_episode_steps=None)
 if "sweep/Viscous-v0" not in gym.registry:
     gym.register(
-        "sweep/Viscous-v0", entry_point="sweep.envs:_viscous_entry", max_episode_steps=None
+        "sweep/Viscous-v0",
+        entry_point="sweep.envs:_viscous_entry",
+        vector_entry_point="sweep.envs:_viscous_vector_entry",
+        max_episode_steps=None,
     )
 
 __all__ = [

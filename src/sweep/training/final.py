@@ -14,8 +14,9 @@ import logging
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from sweep.config import SweepConfig, env_spec
 from sweep.config_errors import ConfigError
@@ -50,8 +51,11 @@ def load_run_config(run: RunDir) -> SweepConfig:
     if not run.config.exists():
         raise ConfigError(f"{run.path} is not a run folder: it has no config.yaml")
     raw = OmegaConf.load(run.config)
+    assert isinstance(raw, DictConfig), f"{run.config} is not a mapping"
     raw.pop("cell", None)
-    return OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(SweepConfig), raw))
+    cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(SweepConfig), raw))
+    assert isinstance(cfg, SweepConfig)
+    return cfg
 
 
 def load_controller(run: RunDir, cfg: SweepConfig, checkpoint: str | int = "latest"):
@@ -62,17 +66,21 @@ def load_controller(run: RunDir, cfg: SweepConfig, checkpoint: str | int = "late
         return baseline_controller(cfg), None
     from stable_baselines3 import TD3
 
+    final = int(run.status().get("steps", cfg.total_steps))
     if checkpoint == "latest":
         if run.model.exists():
-            path, step = run.model, int(run.status().get("steps", cfg.total_steps))
+            path, step = run.model, final
         else:
-            step = run.latest_checkpoint()
-            if step is None:
-                raise ConfigError(f"{run.path} has no model.zip and no complete checkpoint yet")
+            saved = run.saved_checkpoints()
+            if not saved:
+                raise ConfigError(f"{run.path} has no model.zip and no evaluated checkpoint yet")
+            step = saved[-1]
             path = run.checkpoint_path(step)
     else:
         step = int(checkpoint)
         path = run.checkpoint_path(step)
+        if not path.exists() and step == final and run.model.exists():
+            path = run.model  # the last evaluated policy is the final model
         if not path.exists():
             have = ", ".join(map(str, run.saved_checkpoints())) or "none"
             raise ConfigError(f"no checkpoint at step {step} in {run.path}; saved: {have}")
@@ -125,7 +133,8 @@ def final_evaluate(
     if vorticity and all_series and "vorticity" in all_series[0]:
         import numpy as np
 
-        np.savez_compressed(out / "vorticity.npz", **all_series[0]["vorticity"])
+        snapshots: dict[str, Any] = all_series[0]["vorticity"]  # type: ignore[assignment]
+        np.savez_compressed(out / "vorticity.npz", **snapshots)
     meta = {
         "eval_disturbance": disturbance,
         "episodes": episodes,

@@ -1,0 +1,59 @@
+"""Acceptance 4: a run folder holds one run; a larger budget continues it exactly."""
+
+import json
+import stat
+
+import pytest
+
+from tests.faults import harness
+
+# 200 steps with learning_starts 200: no gradient step, seconds per launch.
+TINY = (*harness.SHORT[:5], "scale.eval_every=100", "progress=off", "seed=2")
+
+
+def _state(d):
+    return json.loads((d / "status.json").read_text()), (d / "config.yaml").read_text()
+
+
+def test_other_scale_into_the_same_folder_is_refused(tmp_path):
+    assert harness.launch(TINY, tmp_path, more=["total_steps=200"]).returncode == 0
+    d = harness.folder(tmp_path)
+    before = _state(d)
+    # acceptance 7: modes follow the umask (0644 files, 0755 folders under 022) ...
+    for p in [d, *d.rglob("*")]:
+        mode = stat.S_IMODE(p.stat().st_mode)
+        assert mode == (0o755 if p.is_dir() else 0o644), (p, oct(mode))
+    # ... and a finished smoke run keeps no replay buffer: model.zip (the 400-300 actor,
+    # twin critics, targets and Adam moments, 6.06 MB) and under 100 kB besides
+    other = sum(p.stat().st_size for p in d.rglob("*") if p.is_file() and p.name != "model.zip")
+    assert other < 100_000 and not list(d.glob("checkpoints/*.npz"))
+    r = harness.launch((*TINY[:4], "scale=quick", *TINY[6:]), tmp_path)
+    assert r.returncode == 2, r.stderr[-2000:]
+    (line,) = r.stderr.strip().splitlines()
+    assert "scale.name=smoke (now quick)" in line and "total_steps=200 (now 50000)" in line
+    assert "name=" in line and "runs_dir=" in line and str(d) in line
+    assert _state(d) == before  # still done at 200 steps, config.yaml unchanged
+    shorter = harness.launch(TINY, tmp_path, more=["total_steps=100"])
+    assert shorter.returncode == 2 and "total_steps=100 is shorter" in shorter.stderr
+    longer = harness.launch(TINY, tmp_path, more=["total_steps=300"])
+    assert longer.returncode == 2 and "keep_replay_buffer=true" in longer.stderr
+    assert _state(d) == before
+
+
+@pytest.mark.slow
+def test_larger_total_steps_continues_to_exactly_the_longer_run(tmp_path):
+    longer = ["total_steps=400"]
+    ref = harness.launch(TINY, tmp_path / "ref", more=longer)
+    assert ref.returncode == 0, ref.stderr[-2000:]
+    runs = tmp_path / "ext"
+    first = harness.launch(TINY, runs, more=["total_steps=300", "keep_replay_buffer=true"])
+    assert first.returncode == 0, first.stderr[-2000:]
+    d = harness.folder(runs)
+    assert list(d.glob("checkpoints/buffer_*.npz"))  # kept to allow the continuation
+    r = harness.launch(TINY, runs, more=longer)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "continue to total_steps=400" in r.stdout + r.stderr
+    harness.assert_same(harness.ledger(d), harness.ledger(harness.folder(tmp_path / "ref")))
+    status, config = _state(d)
+    assert status["total_steps"] == 400 and "total_steps: 400" in config
+    assert "keep_replay_buffer: false" in config and not list(d.glob("checkpoints/buffer_*"))
