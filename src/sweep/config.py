@@ -88,6 +88,7 @@ class ScaleConf:
     eval_every: int = MISSING
     eval_episodes: int = 10
     learning_starts: int = 10_000
+    final_episodes: int = 0  # the most episodes per final evaluation (0: no cap)
 
 
 @dataclass
@@ -155,6 +156,7 @@ class SweepConfig:
     keep_replay_buffer: bool = False  # keep the last resume checkpoint when done (to extend)
     lock_wait: float = 0.0  # seconds to wait for a run folder another launch holds
     progress: str = "auto"  # auto (bar on a terminal, log lines otherwise) | bar | log | off
+    logger: str = "none"  # none | tensorboard: event files in the run folder (training/tensorboard)
     final_evals: list[FinalEvalConf] = field(default_factory=list)
     eval_seed_base: int = 1_000_000
     final_seed_base: int = 2_000_000
@@ -192,6 +194,7 @@ def register() -> None:
 # Each failure is one line: the key, the bad value and what is allowed.
 # ---------------------------------------------------------------------------------------------
 PROGRESS = ("auto", "bar", "log", "off")
+LOGGERS = ("none", "tensorboard")  # sweep.training.tensorboard
 
 
 def _reject(key: str, value: Any, allowed: str) -> ConfigError:
@@ -222,6 +225,13 @@ def check_runs_dir(runs_dir: str) -> None:
         raise _reject(
             "runs_dir", runs_dir, f"a folder this user can write in ({base}: {err.strerror})"
         ) from None
+
+
+def _check_logger(cfg: SweepConfig) -> None:
+    if cfg.logger not in LOGGERS:
+        raise _reject("logger", cfg.logger, ", ".join(LOGGERS))
+    if cfg.logger != "none" and cfg.engine.name != "sb3":
+        raise ConfigError(f"logger={cfg.logger} is written by engine=sb3 only")
 
 
 def validate(cfg: SweepConfig) -> None:
@@ -255,6 +265,7 @@ def validate(cfg: SweepConfig) -> None:
     if not cfg.name or "/" in cfg.name:
         raise _reject("name", repr(cfg.name), "a non-empty folder name without '/'")
     check_runs_dir(cfg.runs_dir)
+    _check_logger(cfg)
     from sweep.envs import build_parts  # noqa: PLC0415 (envs import this module's callers)
 
     for name in {cfg.disturbance.name, *cfg.disturbance.eval}:

@@ -110,6 +110,11 @@ def resolve_config(cfg: DictConfig) -> SweepConfig:
     obj = OmegaConf.to_object(cfg)
     assert isinstance(obj, SweepConfig)
     names = set(obj.disturbance.eval) | {fe.disturbance for fe in obj.final_evals}
+    cap = obj.scale.final_episodes
+    if cap > 0:  # smoke scale: seconds per final evaluation
+        for fe in obj.final_evals:
+            fe.episodes = min(fe.episodes, cap)
+            fe.series = min(fe.series, fe.episodes)
     obj.eval_disturbances = {
         n: resolve_option(cfg, "disturbance", n) for n in sorted(names - {obj.disturbance.name})
     }
@@ -128,6 +133,11 @@ def cli(argv: list[str] | None = None) -> None:
     from sweep.training.lock import LockHeld
 
     argv = sys.argv[1:] if argv is None else argv
+    if "--help" in argv or "-h" in argv:
+        from sweep.launch_help import help_text
+
+        print(help_text(), end="")
+        raise SystemExit(0)
     try:
         args = hoist_multirun(expand_ranges(argv))
         preflight(args, CONF_DIR)

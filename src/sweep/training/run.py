@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import Any
 
 from omegaconf import OmegaConf
-from stable_baselines3.common.logger import Logger
 
 from sweep.config import SweepConfig, cell, env_spec, validate
 from sweep.controllers import PolicyController
@@ -53,6 +52,7 @@ from sweep.training.rundir import (
     truncate_rows,
 )
 from sweep.training.signals import Interrupted, stop_on_signals
+from sweep.training.tensorboard import open_log
 
 log = logging.getLogger("sweep.train")
 
@@ -187,6 +187,9 @@ def _baseline(cfg: SweepConfig, run: RunDir) -> dict[str, Any]:
     except BaseException as exc:
         _stopped(run, clock, exc)
         raise
+    tb = open_log(cfg.logger, run.path)  # logger=tensorboard: the evaluation at step 0
+    tb.log_evaluations(0, rows)
+    tb.close()
     return run.write_status(
         state="done", steps=0, wall_time=round(clock(), 3), finished_unix=time.time()
     )
@@ -230,9 +233,10 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str, lock) -> dic
         prune(run, {resume.step})
         start, episodes = resume.step, int(resume.manifest["episodes"])
         clock = Clock(float(resume.manifest["wall_time"]))
-    # SB3's default logger makes a folder under /tmp at every learn(); our logs are the
-    # run folder's CSV files.
-    model.set_logger(Logger(folder=None, output_formats=[]))
+    # logger=none: SB3 logs nothing (our logs are the run folder's CSV files);
+    # logger=tensorboard: SB3's scalars and ours in event files (sweep.training.tensorboard)
+    tb = open_log(cfg.logger, run.path)
+    model.set_logger(tb.sb3_logger())
     run.write_status(
         state="running",
         steps=start,
@@ -253,6 +257,7 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str, lock) -> dic
 
     def on_checkpoint(step: int, rows: list[dict]) -> None:
         progress.set_eval(step, rows)
+        tb.log_evaluations(step, rows)
 
     def on_commit(step: int) -> None:
         run.write_status(state="running", steps=step, wall_time=round(clock(), 3))
@@ -275,7 +280,7 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str, lock) -> dic
         if total > start:
             model.learn(
                 total - start,
-                callback=[train_log, ckpt, progress],
+                callback=[train_log, ckpt, progress, *tb.callbacks()],
                 reset_num_timesteps=resume is None,
                 progress_bar=False,
             )
@@ -285,8 +290,10 @@ def _train(cfg: SweepConfig, run: RunDir, status: dict, label: str, lock) -> dic
         atomic_write_bytes(run.model, buf.getvalue())
     except BaseException as exc:
         train_log.flush()
+        tb.close()
         _stopped(run, clock, exc)
         raise
+    tb.close()
     rate = (model.num_timesteps - start) / max(time.perf_counter() - t_start, 1e-9)
     log.info("%s done: %d steps (%.0f steps/s this launch)", label, model.num_timesteps, rate)
     done = run.write_status(
