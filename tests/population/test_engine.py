@@ -76,7 +76,10 @@ def test_member_folders_keep_the_run_folder_contract(three_runs):
             range(1, len(tr) + 1)
         )
         assert steps[-1] <= 800 and sum(int(r["length"]) for r in tr) <= 800
-        model = TD3.load(d / "checkpoints" / "model_800.zip", device="cpu")
+        # the last evaluated policy is model.zip once done; no resume checkpoint is left
+        assert not (d / "checkpoints" / "model_800.zip").exists()
+        assert not list((d / "checkpoints").glob("buffer_*"))
+        model = TD3.load(d / "model.zip", device="cpu")
         assert model.num_timesteps == 800 and model._n_updates > 0
         # The zip's policy is the one the evaluation rows were computed with.
         from sweep.controllers import PolicyController

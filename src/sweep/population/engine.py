@@ -212,7 +212,7 @@ def _train(cfgs, runs, todo, template, device, eng) -> None:  # noqa: C901 (one 
             streams.append(MemberStreams(cfg.seed))
         else:
             log.info("resume %s from step %d", r.label, latest)
-            restore_member(learner, p, r.run.checkpoint_path(latest))
+            restore_member(learner, p, r.run.resume_model(latest))
             buffer.load_member(p, r.replay_rows(latest))
             sch.num_timesteps = latest
             streams.append(MemberStreams(cfg.seed + latest))

@@ -5,12 +5,13 @@ place: the checkpoint is ``sweep.training.callbacks.CheckpointEvalCallback.check
 itself (model zip, replay buffer, the ``latest.json`` commit, evaluation rows), driven
 through a :class:`MemberModel` that stands where SB3's model would; training episodes go
 through ``TrainEpisodeLog``; evaluations through ``sweep.training.run.checkpoint_rows``.
-The replay file ``replay_buffer_<step>.pkl`` holds the member's filled buffer rows
+The replay file ``buffer_<step>.npz`` holds the member's filled buffer rows
 (a dict of arrays), which is what a population resume reads.
 """
 
 from __future__ import annotations
 
+import io
 import os
 import pickle
 import time
@@ -22,9 +23,10 @@ import numpy as np
 
 from sweep.config import SweepConfig
 from sweep.controllers import PolicyController
+from sweep.training import checkpoint
 from sweep.training.callbacks import CheckpointEvalCallback, Clock, TrainEpisodeLog
 from sweep.training.final import final_evaluate
-from sweep.training.run import checkpoint_rows, finals_done, write_config
+from sweep.training.run import checkpoint_rows, finals_done, finish_storage, write_config
 from sweep.training.rundir import EVAL_COLUMNS, TRAIN_COLUMNS, RunDir, read_csv, truncate_rows
 
 REPLAY_FORMAT = "sweep.population.replay/1"
@@ -41,20 +43,22 @@ class MemberModel:
         self.snapshot: Callable[[], dict[str, np.ndarray]] | None = None
 
     def save(self, path) -> None:
-        self.save_fn(Path(path))
+        """Write the member's SB3 TD3 zip to a path or a binary file object."""
+        self.save_fn(path)
 
-    def save_replay_buffer(self, path) -> None:
+    def replay_bytes(self) -> bytes:
+        """The member's filled replay rows at the checkpoint being taken (``.npz``)."""
         rows = self.snapshot() if self.snapshot is not None else {}
-        with open(path, "wb") as f:
-            pickle.dump({"format": REPLAY_FORMAT, **rows}, f, protocol=pickle.HIGHEST_PROTOCOL)
+        buf = io.BytesIO()
+        np.savez(buf, format=np.array(REPLAY_FORMAT), **rows)  # type: ignore[arg-type]
+        return buf.getvalue()
 
 
 def load_replay_rows(path: Path) -> dict[str, np.ndarray]:
-    with open(path, "rb") as f:
-        data = pickle.load(f)
-    if data.pop("format", None) != REPLAY_FORMAT:
-        raise ValueError(f"{path} is not a population replay buffer")
-    return data
+    with np.load(path, allow_pickle=False) as data:
+        if "format" not in data or str(data["format"]) != REPLAY_FORMAT:
+            raise ValueError(f"{path} is not a population replay buffer")
+        return {k: data[k] for k in data.files if k != "format"}
 
 
 class MemberRun:
@@ -157,9 +161,28 @@ class MemberRun:
         self.model.num_timesteps = step
         self.model.snapshot = snapshot
         try:
-            return self.ckpt.checkpoint(step)
+            rows = self.ckpt.checkpoint(step)  # model_<step>.zip and the evaluation rows
+            self._commit(step)
+            return rows
         finally:
             self.model.snapshot = None
+
+    def _commit(self, step: int) -> None:
+        """The member's resume checkpoint at ``step`` under the run folder's protocol
+        (docs/run-folder.md): model, replay rows, and a marker written last. A population
+        checkpoint sits where no episode of the member is in flight; after a resume the
+        member's random streams restart from seed + step (not bit-identical to going on)."""
+        self.flush(step)
+        model = self.run.checkpoint_path(step).read_bytes()
+        files = {
+            self.run.resume_model(step).name: model,
+            self.run.replay_buffer(step).name: self.model.replay_bytes(),
+            self.run.resume_state(step).name: pickle.dumps({"engine": "population"}),
+        }
+        info = {"wall_time": round(self.clock(), 3), "episodes": self.episodes.episode}
+        checkpoint.commit_files(self.run, step, files, {**info, "eval_step": step})
+        checkpoint.prune(self.run, {s for s in (step, self.latest) if s is not None})
+        self.latest = step
 
     def evaluate_only(self, step: int) -> None:
         """Evaluation rows of a committed checkpoint whose rows were lost in a kill."""
@@ -179,6 +202,7 @@ class MemberRun:
             steps_per_s=round(rate, 1),
             finished_unix=time.time(),
         )
+        finish_storage(self.run, self.cfg)  # the resume checkpoints go, as for a single run
         return self.status
 
     def fail(self, exc: BaseException) -> None:

@@ -144,6 +144,12 @@ def commit(run: RunDir, step: int, model, info: dict[str, Any]) -> None:
         run.replay_buffer(step).name: buffer_bytes(model.replay_buffer),
         run.resume_state(step).name: pickle.dumps(capture_state(model)),
     }
+    commit_files(run, step, files, info)
+
+
+def commit_files(run: RunDir, step: int, files: dict[str, bytes], info: dict[str, Any]) -> None:
+    """Write a resume checkpoint's files (name → bytes), then its marker with their hashes
+    and those of the CSV files (the marker, written last, commits the checkpoint)."""
     manifest: dict[str, Any] = {"step": step, **info, "files": {}, "csv": {}}
     for name, data in files.items():
         atomic_write_bytes(run.checkpoints / name, data)
