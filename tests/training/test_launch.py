@@ -76,13 +76,12 @@ def test_smoke_sweep_three_seeds_and_skip_on_relaunch(runs):
         assert "cell:" in cfg and "obs: pressure" in cfg
         assert "sweep.launch" in (d / "command.txt").read_text()
         assert len(rows(d / "train_episodes.csv")) > 0
-    before = {d: (d / "evaluations.csv").read_text() for d in dirs}
-    t0 = time.perf_counter()
+    files = ("evaluations.csv", "train_episodes.csv", "status.json", "model.zip")
+    before = {(d, f): (d / f).read_bytes() for d in dirs for f in files}
     r = launch(*SMOKE, f"runs_dir={runs}", "-m", "seed=0-2")
-    elapsed = time.perf_counter() - t0
     assert r.returncode == 0 and "skip" in r.stdout + r.stderr
-    assert elapsed < 15, elapsed  # Python + Hydra start-up dominates
-    assert all((d / "evaluations.csv").read_text() == before[d] for d in dirs)
+    # skipped, not retrained: no file of a finished run changes (status included)
+    assert all((d / f).read_bytes() == before[d, f] for d in dirs for f in files)
 
 
 @pytest.mark.parametrize(
