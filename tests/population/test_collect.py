@@ -16,7 +16,7 @@ from sweep.population.schedule import MemberSchedule
 from sweep.population.streams import MemberStreams
 
 BASE = {"env": "wagner", "memory": 2, "obs": "pressure"}
-ENV_SPECS = [  # random actions break the lift limit early; a loose limit gives truncations
+MEMBER_ENVS = [  # random actions break the lift limit early; a loose limit gives truncations
     {**BASE, "disturbance": "smooth"},
     {**BASE, "disturbance": "impulsive"},
     {**BASE, "disturbance": "smooth", "lift_scale": 100.0},
@@ -26,7 +26,7 @@ SEEDS = [3, 4, 5]
 
 @pytest.fixture(scope="module")
 def rollouts():
-    envs = WagnerMembers(ENV_SPECS)
+    envs = WagnerMembers(MEMBER_ENVS)
     streams = [MemberStreams(s) for s in SEEDS]
     schedules = [MemberSchedule(10**6, 10**6, 10**6) for _ in SEEDS]  # all random actions
     out = []
@@ -39,7 +39,7 @@ def test_rollouts_replay_through_the_gymnasium_env(rollouts):
     envs, episodes = rollouts
     assert len(envs.groups) == 2  # envs differing only in the disturbance share one core
     lengths = set()
-    for m, (spec, seed) in enumerate(zip(ENV_SPECS, SEEDS, strict=True)):
+    for m, (spec, seed) in enumerate(zip(MEMBER_ENVS, SEEDS, strict=True)):
         env = make_env(**spec, terminate_on_lift=True)
         for e, eps in enumerate(episodes):
             ro = eps[m]
