@@ -2,6 +2,7 @@
 
     python -m sweep.evaluate run=<folder or glob> disturbance=smooth episodes=1000
         [checkpoint=latest|<step>] [series=3] [terminate_on_lift=false] [seed_base=2000000]
+        [torch_threads=1]
 
 The writer is :func:`sweep.training.final.final_evaluate` (docs/run-folder.md, ``final/``).
 """
@@ -30,6 +31,7 @@ class EvaluateArgs:
     terminate_on_lift: bool = False
     vorticity: bool = False
     seed_base: int = 2_000_000
+    torch_threads: int = 1  # as a launch's runs: batched evaluation collapses on shared cores
 
 
 def parse_args(argv: list[str]) -> EvaluateArgs:  # noqa: C901 (one branch per key type)
@@ -56,7 +58,7 @@ def parse_args(argv: list[str]) -> EvaluateArgs:  # noqa: C901 (one branch per k
     args = EvaluateArgs(**values)
     if not args.run:
         raise ConfigError("run=<run folder or glob> is required")
-    for key, minimum in (("episodes", 1), ("series", 0), ("seed_base", 0)):
+    for key, minimum in (("episodes", 1), ("series", 0), ("seed_base", 0), ("torch_threads", 1)):
         if getattr(args, key) < minimum:
             raise ConfigError(
                 f"{key}={getattr(args, key)} is not allowed; allowed: an integer ≥ {minimum}"
@@ -71,6 +73,9 @@ def parse_args(argv: list[str]) -> EvaluateArgs:  # noqa: C901 (one branch per k
 def main(argv: list[str] | None = None) -> int:
     try:
         args = parse_args(sys.argv[1:] if argv is None else argv)
+        import torch  # noqa: PLC0415 (after the arguments: a typo fails fast)
+
+        torch.set_num_threads(args.torch_threads)
         folders = sorted(glob.glob(args.run)) if any(c in args.run for c in "*?[") else [args.run]
         if not folders:
             raise ConfigError(f"no run folder matches {args.run!r}")
