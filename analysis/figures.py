@@ -131,6 +131,7 @@ FIGURES: tuple[FigureSpec, ...] = (
                 seeds=SEEDS_0_9,
                 relax=(*_OBS_MEM, "disturbance"),  # other experiments: any training disturbance
             ),
+            _wagner_baseline("lqg", ("evaluations",)),  # its level on the same episodes
         ),
     ),
     FigureSpec(

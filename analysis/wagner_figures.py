@@ -76,6 +76,12 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                     curve = training_curve(cell, value=value, window=10)
                     plots.training_curve(curve, axes[i, j], color=color, linestyle=ls)
                 handles[label] = Line2D([], [], color=color, linestyle=ls)
+            level = _lqg_level(select(data.evaluations, "lqg"), dist)
+            if level is not None:  # the paper's LQG on the same evaluation episodes
+                axes[1, j].axhline(level, color=RED, linestyle=":", linewidth=1.0)
+                handles["LQG, same evaluation episodes"] = Line2D(
+                    [], [], color=RED, linestyle=":", linewidth=1.0
+                )
             axes[0, j].set_title(f"{_letter(j)} trained on {disturbance_label(dist)}")
             axes[1, j].set_xlabel(LABELS["step"])
             for i, value in enumerate(("length", "return")):
@@ -90,6 +96,15 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             title_fontsize="x-small",
         )
         return save(fig, out, stem)
+
+
+def _lqg_level(lqg: pd.DataFrame, dist: str) -> float | None:
+    """LQG's mean return over the checkpoint-evaluation episodes of ``dist`` (the same
+    episode seeds as the agents'), or None without such rows."""
+    if lqg.empty:
+        return None
+    rows = lqg[lqg["eval_disturbance"] == dist]
+    return float(rows["return"].mean()) if len(rows) else None
 
 
 def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple]]:

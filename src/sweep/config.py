@@ -89,6 +89,9 @@ class ScaleConf:
     eval_episodes: int = 10
     learning_starts: int = 10_000
     final_episodes: int = 0  # the most episodes per final evaluation (0: no cap)
+    # hidden layers of TD3's actor and critics at this scale (None: the agent's own, the
+    # paper's 400-300); scale=smoke uses small nets (seconds per run, folders under 1 MB)
+    net_arch: list[int] | None = None
 
 
 @dataclass
@@ -169,6 +172,13 @@ class SweepConfig:
             value = getattr(self, group)
             if isinstance(value, Mapping):
                 setattr(self, group, Option(group, value))
+        arch = getattr(self.scale, "net_arch", None)
+        if arch and isinstance(self.agent, Option) and "policy_kwargs" in self.agent.node:
+            # the scale's nets replace the agent's, so that config.yaml says what was trained
+            self.agent.node["policy_kwargs"] = {
+                **self.agent.node["policy_kwargs"],
+                "net_arch": [int(n) for n in arch],
+            }
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data of the whole config (the option groups as their nodes)."""

@@ -115,6 +115,15 @@ def evaluations(obs, memory, seed, eval_disturbances, env="wagner") -> pd.DataFr
     return pd.DataFrame(rows)
 
 
+def baseline_evaluations(agent: str, eval_disturbances) -> pd.DataFrame:
+    """A baseline's one evaluation, at step 0, on the agents' checkpoint episode seeds."""
+    ev = evaluations("no_wake", 1, 0, eval_disturbances)
+    ev = ev[ev["step"] == 10_000].copy()
+    ev["step"] = 0
+    ev["return"] = AGENT_LEVEL[agent] + 0.5 * (ev["episode_seed"] - 1_000_000)
+    return ev.reset_index(drop=True)
+
+
 def episodes(values, env="wagner", cl=None, add=None, power=None) -> pd.DataFrame:
     values = np.asarray(values, float)
     n = len(values)
@@ -243,7 +252,11 @@ def build_wagner(root: Path) -> None:
             values = np.clip(level + 15 * rng.standard_normal(1000), None, 200)
             quality = 0.0 if agent == "none" else 0.6
             finals[label] = (episodes(values), wagner_series(label, agent, quality, 2), None)
-        write_run(root, "wagner_baselines", "wagner", "none", "no_wake", 1, agent, 0, finals=finals)
+        ev = baseline_evaluations(agent, ("smooth", "impulsive"))
+        write_run(
+            root, "wagner_baselines", "wagner", "none", "no_wake", 1, agent, 0, ev, finals,
+            eval_disturbances=("smooth", "impulsive"),
+        )  # fmt: skip
     for train in ("smooth", "impulsive", "mixed"):
         for seed in SEEDS:
             finals = {}
@@ -432,7 +445,11 @@ def build_demo(root: Path, name: str = "demo") -> None:
             )
             for label in ("smooth", "impulsive")
         }
-        write_run(root, name, "wagner", "none", "no_wake", 1, agent, 0, finals=finals)
+        ev = baseline_evaluations(agent, ("smooth",))
+        write_run(
+            root, name, "wagner", "none", "no_wake", 1, agent, 0, ev, finals,
+            eval_disturbances=("smooth",),
+        )  # fmt: skip
 
 
 def build_tree(root: Path) -> Path:

@@ -57,9 +57,12 @@ def test_missing_cells_and_commands(run_tree, tmp_path):
     gaps = registry.missing(spec["wagner_training_curves"].needs, data)
     assert [text for _, text in gaps] == [
         "wagner_curves: env=wagner agent=td3 disturbance=smooth obs=pressure memory=2: "
-        "seeds 4-5 (evaluations.csv)"
+        "seeds 4-5 (evaluations.csv)",
+        # the LQG level drawn on the return panels comes from the baselines' evaluations
+        "wagner_baselines: env=wagner agent=lqg: any seed (evaluations.csv)",
     ]
     assert gaps[0][0].command == "python -m sweep.launch experiment=wagner_curves -m seed=0-9"
+    assert gaps[1][0].command == "python -m sweep.launch experiment=wagner_baselines -m"
     lines, commands = figures._summarize(spec["wagner_boxplots"].needs, data)
     assert lines == [
         "wagner_baselines: env=wagner agent=none: any seed "
@@ -115,3 +118,36 @@ def test_best_rl_policies_on_viscous_fixture(run_data):
     best = wf.best_rl_series(run_data, select, "rl", "impulsive", train="impulsive")
     assert set(best["cell"]) == {"wagner__impulsive__full_wake__m2__td3"}
     assert set(best["seed"]) == {0}
+
+
+def test_training_curves_carry_the_lqg_level_of_the_same_episodes(run_data, tmp_path):
+    """The return panels draw LQG's mean return over the checkpoint-evaluation episodes."""
+    import matplotlib.pyplot as plt
+
+    from analysis import wagner_figures as wf
+    from analysis.registry import Output
+
+    spec = {f.name: f for f in figures.FIGURES}["wagner_training_curves"]
+    select = registry.Selector(spec.roles)
+    lqg = select(run_data.evaluations, "lqg")
+    smooth = lqg[lqg["eval_disturbance"] == "smooth"]["return"]
+    assert len(smooth) > 0
+    assert wf._lqg_level(lqg, "smooth") == pytest.approx(float(smooth.mean()))
+    assert wf._lqg_level(lqg.iloc[:0], "smooth") is None
+    drawn = []
+    real_save = wf.save
+
+    def keep(fig, out, stem):
+        drawn.append([ax.get_lines() for ax in fig.axes])
+        return real_save(fig, out, stem)
+
+    wf.save = keep
+    try:
+        wf.draw_training_curves(run_data, select, Output(tmp_path, ("png",)), "curves")
+    finally:
+        wf.save = real_save
+        plt.close("all")
+    # panel (1, 0): the returns of the smooth-trained cells and one horizontal LQG line
+    flat = [line for lines in drawn[0] for line in lines]
+    levels = [ln.get_ydata()[0] for ln in flat if list(ln.get_xdata()) == [0, 1]]
+    assert any(abs(v - float(smooth.mean())) < 1e-9 for v in levels), levels

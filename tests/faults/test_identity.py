@@ -23,10 +23,13 @@ def test_other_scale_into_the_same_folder_is_refused(tmp_path):
     for p in [d, *d.rglob("*")]:
         mode = stat.S_IMODE(p.stat().st_mode)
         assert mode == (0o755 if p.is_dir() else 0o644), (p, oct(mode))
-    # ... and a finished smoke run keeps no replay buffer: model.zip (the 400-300 actor,
-    # twin critics, targets and Adam moments, 6.06 MB) and under 100 kB besides
-    other = sum(p.stat().st_size for p in d.rglob("*") if p.is_file() and p.name != "model.zip")
-    assert other < 100_000 and not list(d.glob("checkpoints/*.npz"))
+    # ... and a finished smoke run keeps no replay buffer and stays under 1 MB: model.zip
+    # of the smoke scale's 64-64 nets (≈ 0.26 MB with targets and Adam moments) and under
+    # 100 kB besides
+    sizes = {p: p.stat().st_size for p in d.rglob("*") if p.is_file()}
+    assert sum(sizes.values()) < 1_000_000, sizes
+    assert sum(n for p, n in sizes.items() if p.name != "model.zip") < 100_000
+    assert not list(d.glob("checkpoints/*.npz"))
     r = harness.launch((*TINY[:4], "scale=quick", *TINY[6:]), tmp_path)
     assert r.returncode == 2, r.stderr[-2000:]
     (line,) = r.stderr.strip().splitlines()
