@@ -1,8 +1,8 @@
 """Plot primitives: each draws on ``ax`` (a new axis when None) and returns it; none saves.
 
 - :func:`training_curve`: μ̃(s) with a shaded band μ̃ ± σ̃ (:func:`analysis.metrics.training_curve`
-  ; :data:`CURVE_CAPTION` states it in each figure); :func:`step_axis`: plain step ticks
-  with k/M suffixes;
+  ; :func:`curve_window` picks the smoothing, :func:`curve_caption` states it in each
+  figure); :func:`step_axis`: plain step ticks with k/M suffixes;
 - :func:`boxplot`: boxes of samples with whiskers at the minimum and maximum
   (``whis=(0, 100)``, the paper's convention, not matplotlib's 1.5·IQR); :func:`clip_low`
   cuts the axis above far-out minima and whole diverged boxes, and labels them;
@@ -47,11 +47,29 @@ VORTICITY_COLORS = (
 """Fill colours of the bands between consecutive levels (negative blue, positive red)."""
 
 
-CURVE_CAPTION = (
-    "line: mean over seeds (each seed's mean over its evaluation episodes), trailing average "
-    "over 10 checkpoints\nband: ± 1 s.d. over seeds, same average"
-)
-"""What :func:`training_curve` draws with ``smooth=True`` and ``window=10``."""
+PAPER_WINDOW = 10
+"""The paper's smoothing: a trailing average over 10 checkpoints (of its ≈ 100)."""
+
+
+def curve_window(evals) -> int:
+    """Checkpoints averaged per point: the paper's 10 for runs of ≥ 100 checkpoints, fewer
+    for shorter runs (a tenth of them, at least 1), so a 10-checkpoint quick run or the
+    demo is not flattened by its first, untrained checkpoints."""
+    n = int(evals["step"].nunique()) if len(evals) else 0
+    return max(1, min(PAPER_WINDOW, n // 10))
+
+
+def curve_caption(window: int) -> str:
+    """What :func:`training_curve` draws with ``smooth=True`` and ``window``."""
+    smoothing = f"trailing average over {window} checkpoints" if window > 1 else "no smoothing"
+    return (
+        f"line: mean over seeds (each seed's mean over its evaluation episodes), {smoothing}\n"
+        f"band: ± 1 s.d. over seeds{', same average' if window > 1 else ''}"
+    )
+
+
+CURVE_CAPTION = curve_caption(PAPER_WINDOW)
+"""The caption of a paper-length run (``window=10``)."""
 
 
 def step_label(x: float, _pos: object = None) -> str:

@@ -50,6 +50,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
     columns = [d for d in ("one_pulse", "two_pulses") if (ev["disturbance"] == d).any()]
     if not columns:
         return []
+    window = plots.curve_window(ev)
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
             1,
@@ -64,7 +65,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             ax = axes[0, j]
             rows = ev[ev["disturbance"] == dist]
             for (obs, evd), cell in rows.groupby(["obs", "eval_disturbance"], sort=True):
-                curve = training_curve(cell, value="return", window=10)
+                curve = training_curve(cell, value="return", window=window)
                 plots.training_curve(
                     curve,
                     ax,
@@ -86,7 +87,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             texts,
             loc="outside upper center",
             ncols=len(handles),
-            title=plots.CURVE_CAPTION,
+            title=plots.curve_caption(window),
             title_fontsize="x-small",
         )
         return save(fig, out, stem)

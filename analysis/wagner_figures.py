@@ -54,6 +54,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
     columns += sorted(trained - set(columns))  # a user's own disturbances, after the paper's
     if not columns:
         return []
+    window = plots.curve_window(ev)
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
             2,
@@ -73,7 +74,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                 ls = MEMORY_LINESTYLES.get(int(memory), "-.")
                 label = f"{obs_label(obs)}, memory {int(memory)}"
                 for i, value in enumerate(("length", "return")):
-                    curve = training_curve(cell, value=value, window=10)
+                    curve = training_curve(cell, value=value, window=window)
                     plots.training_curve(curve, axes[i, j], color=color, linestyle=ls)
                 handles[label] = Line2D([], [], color=color, linestyle=ls)
             level = _lqg_level(select(data.evaluations, "lqg"), dist)
@@ -92,7 +93,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             handles.keys(),
             loc="outside upper center",
             ncols=min(3, len(handles)),
-            title=plots.CURVE_CAPTION,
+            title=plots.curve_caption(window),
             title_fontsize="x-small",
         )
         return save(fig, out, stem)

@@ -62,6 +62,10 @@ def test_a_diverged_box_does_not_set_the_range_and_is_annotated():
 
 def test_training_curve_figures_state_line_band_and_smoothing(run_data, tmp_path):
     assert "10 checkpoints" in plots.CURVE_CAPTION and "s.d. over seeds" in plots.CURVE_CAPTION
+    # the window follows the run length: the paper's 10 from 100 checkpoints, none for short runs
+    steps = lambda n: pd.DataFrame({"step": range(1, n + 1)})  # noqa: E731
+    assert [plots.curve_window(steps(n)) for n in (6, 10, 25, 100, 200)] == [1, 1, 2, 10, 10]
+    assert "no smoothing" in plots.curve_caption(1) and "average" not in plots.curve_caption(1)
     for spec in figures.FIGURES:
         if spec.name.endswith("training_curves"):
             captured = []
@@ -76,7 +80,9 @@ def test_training_curve_figures_state_line_band_and_smoothing(run_data, tmp_path
                 files = spec.draw(run_data, figures.Selector(spec.roles), tmp_path, spec.name)
             finally:
                 plt.Figure.legend = orig
-            assert files and plots.CURVE_CAPTION in captured, spec.name
+            # the fixture has 12 checkpoints: no smoothing
+            window = plots.curve_window(run_data.evaluations)
+            assert files and plots.curve_caption(window) in captured, spec.name
 
 
 def test_rl_cell_label_names_training_obs_memory_seed():
