@@ -59,7 +59,8 @@ def evaluate(
     with ``backend="torch"`` in the spec (``sweep.viscous_evaluation``: B flows per solver
     call) and runs the others sequentially; ``batched=False`` forces gymnasium rollouts
     (the reference path).
-    ``progress(done, total)`` is called after each sequential episode (long evaluations).
+    ``progress(done, total)`` is called after each sequential episode, or each wave of a
+    batched viscous evaluation (long evaluations).
     """
     seeds = [int(s) for s in seeds]
     name = split_spec(spec)[0]
@@ -68,7 +69,9 @@ def evaluate(
     if batched and name == "viscous":
         from sweep.viscous_evaluation import evaluate_viscous_batched  # noqa: PLC0415 (torch)
 
-        return evaluate_viscous_batched(controller, spec, seeds, terminate_on_lift, series)
+        return evaluate_viscous_batched(
+            controller, spec, seeds, terminate_on_lift, series, progress=progress
+        )
     if batched:
         return evaluate_batched(controller, spec, seeds, terminate_on_lift, series)
     return evaluate_sequential(controller, spec, seeds, terminate_on_lift, series, progress)

@@ -13,6 +13,7 @@ still until the wave is over.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -35,8 +36,10 @@ def evaluate_viscous_batched(
     terminate_on_lift: bool = False,
     series: int = 0,
     batch: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> tuple[list[dict[str, Any]], list[dict[str, np.ndarray]]]:
-    """Records of each episode and the time series of the first ``series`` episodes."""
+    """Records of each episode and the time series of the first ``series`` episodes;
+    ``progress(done, total)`` after each wave of ``batch`` episodes."""
     name, memory, kw = split_spec(spec)
     if name != "viscous":
         raise ValueError(f"batched viscous evaluation needs env='viscous', not {name!r}")
@@ -65,6 +68,8 @@ def evaluate_viscous_batched(
             records.append(_record(seed, ret, length, terminated, cols, params.tau))
             if len(all_series) < series:
                 all_series.append(cols)
+        if progress is not None:
+            progress(len(records), len(seeds))
     return records, all_series
 
 

@@ -207,3 +207,15 @@ def test_table_columns_through_the_vector_env_equal_viscous_env():
     assert abs(ext["cl_l1"] - 1.063) < 0.3 * 1.063 and ext["length"] == 100
     assert ext["return"] == pytest.approx(ref["return"], rel=1e-9)
     assert ext["cl_l1"] == pytest.approx(ref["cl_l1"], rel=1e-9)
+
+
+def test_batched_evaluation_reports_progress_per_wave():
+    """Long batched viscous evaluations log progress: one call per wave of ``batch``."""
+    from sweep.viscous_evaluation import evaluate_viscous_batched
+
+    spec = {"env": "viscous", "memory": 1, "disturbance": "none", "n_steps": 2}
+    calls = []
+    rec, _ = evaluate_viscous_batched(
+        NoControl(), spec, [0, 1, 2], batch=2, progress=lambda d, t: calls.append((d, t))
+    )
+    assert len(rec) == 3 and calls == [(2, 3), (3, 3)]
