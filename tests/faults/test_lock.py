@@ -88,12 +88,16 @@ def _rows(path):
         return list(csv.DictReader(f))
 
 
+# 3000 steps, a checkpoint every 100: A still trains when B has started (smoke nets are fast)
+LONG = tuple("total_steps=3000" if a.startswith("total_steps=") else a for a in harness.SHORT)
+
+
 def test_two_launches_one_trains_the_other_exits_naming_the_holder(tmp_path):
     """Launch A; B exits non-zero within seconds naming A; SIGKILL A; C resumes and ends."""
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     env.pop("SWEEP_FAULT", None)
     a = subprocess.Popen(
-        [sys.executable, "-m", "sweep.launch", *harness.SHORT, f"runs_dir={tmp_path}"],
+        [sys.executable, "-m", "sweep.launch", *LONG, f"runs_dir={tmp_path}"],
         cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )  # fmt: skip
     deadline = time.time() + 300
@@ -104,7 +108,7 @@ def test_two_launches_one_trains_the_other_exits_naming_the_holder(tmp_path):
         time.sleep(0.05)
     assert lock is not None
     t0 = time.monotonic()
-    b = harness.launch(harness.SHORT, tmp_path)
+    b = harness.launch(LONG, tmp_path)
     assert b.returncode == 3 and time.monotonic() - t0 < 60, b.stderr[-2000:]
     assert f"pid={a.pid}" in b.stderr and f"host={platform.node()}" in b.stderr
     assert "Traceback" not in b.stderr and len(b.stderr.strip().splitlines()) == 1
@@ -114,11 +118,11 @@ def test_two_launches_one_trains_the_other_exits_naming_the_holder(tmp_path):
     a.send_signal(signal.SIGKILL)
     a.wait()
     assert lock.exists()  # SIGKILL left it behind ...
-    c = harness.launch(harness.SHORT, tmp_path)
+    c = harness.launch(LONG, tmp_path)
     assert c.returncode == 0, c.stderr[-3000:]  # ... and it does not block the relaunch
     ev = _rows(d / "evaluations.csv")
     keys = [(r["step"], r["eval_disturbance"], r["episode_seed"]) for r in ev]
-    assert len(keys) == len(set(keys)) == 40
+    assert len(keys) == len(set(keys)) == 300  # 30 checkpoints × 10 episodes
     steps = [int(r["step"]) for r in _rows(d / "train_episodes.csv")]
     assert steps == sorted(set(steps))
     assert json.loads((d / "status.json").read_text())["state"] == "done"
