@@ -147,6 +147,7 @@ def external_kill(args, runs: Path, delay: float) -> Path:
     time.sleep(delay)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the run ended before the kill: shorten delay"
     again = launch(args, runs)
     assert again.returncode == 0, again.stderr[-3000:]
     return folder(runs)
