@@ -288,8 +288,9 @@ SUMMARY_HEADING = (
     "evaluation (`evaluations.csv`, deterministic, lift termination on as in training; "
     "`steps` is that checkpoint, a range when seeds differ). Each seed's mean return, then "
     "the mean ± std and the IQM [95 % bootstrap CI] over seeds; final evaluations "
-    "(`final/`) are not in this table. Training-curve figures plot a 10-checkpoint trailing "
-    "average of the same mean, so their last value differs from `mean` here."
+    "(`final/`) are not in this table. Training-curve figures plot a trailing average of "
+    "the same mean (over 10 checkpoints for runs of 100 or more; the window is in each "
+    "figure's legend), so their last value can differ from `mean` here."
 )
 
 
