@@ -153,7 +153,9 @@ def convergence_table(frame: pd.DataFrame) -> pd.DataFrame:
             if metric in NORMS and f0 < 0:  # a norm cannot be negative: not asymptotic
                 f0 = math.nan
             ours = float(small[metric].get(PAPER_DX, math.nan))
-            finest = values[-1] if values else math.nan
+            # the finest grid must be finer than the paper's: one grid alone proves nothing
+            finer = bool(grids) and grids[-1] < PAPER_DX * (1 - 1e-9)
+            finest = values[-1] if finer else math.nan
             box = float(big[metric].iloc[0]) if len(big) else math.nan
             paper = PAPER_TABLE[(EPISODES[episode], agent)][metric][0]
             change = 100.0 * (finest - ours) / abs(ours) if ours else math.nan

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from analysis import convergence as cv
@@ -119,3 +120,14 @@ def test_an_episode_that_ended_early_enters_no_cell(tmp_path):
 def test_verdict_without_the_finest_grid_says_so():
     assert cv.verdict(0.247, 0.247, math.nan, math.nan, "cl_l1") == "matches (no Δx/2 run)"
     assert cv.verdict(0.3, 0.247, math.nan, 0.3, "cl_l1") == "differs (no Δx/2 run)"
+
+
+def test_the_paper_grid_alone_is_not_called_converged(run_data):
+    """Baselines on the paper's grid only (no Δx/2 run): no verdict claims convergence."""
+    spec = {f.name: f for f in figures.FIGURES}["viscous_convergence"]
+    frame = cv.convergence_frame(registry.Selector(spec.roles)(run_data.episodes, "convergence"))
+    paper_grid = frame[np.isclose(frame["dx"], cv.PAPER_DX) & ~frame["big_box"]]
+    table = cv.convergence_table(paper_grid)
+    assert len(table) and set(table["verdict"]) <= {
+        cv.MATCHES_UNTESTED + cv.NO_FINE_GRID, cv.DIFFERS_UNTESTED + cv.NO_FINE_GRID, ""
+    }  # fmt: skip
