@@ -46,7 +46,7 @@ format: $(STAMP) ## ruff format and autofix
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-demo: $(STAMP) ## TD3 learns a Wagner cell (2 seeds x 12k steps) + baselines + final evaluations + figures (≈ 6 min on 2 cores after install)  [RUNS FIGS]
+demo: $(STAMP) ## TD3 learns a Wagner cell (2 seeds x 12k steps) + baselines + final evaluations + figures (≈ 5 min on 2 cores after install)  [RUNS FIGS]
 	$(BIN)/python -m sweep.demo --runs $(RUNS) --figures $(FIGS)/demo
 
 figures: $(STAMP) ## every figure and table of the paper whose runs exist  [RUNS FIGS]
