@@ -68,10 +68,6 @@ def curve_caption(window: int) -> str:
     )
 
 
-CURVE_CAPTION = curve_caption(PAPER_WINDOW)
-"""The caption of a paper-length run (``window=10``)."""
-
-
 def step_label(x: float, _pos: object = None) -> str:
     """Plain step ticks: 0, 500, 20k, 1.5M (never an offset or ×10ⁿ factor)."""
     for scale, suffix in ((1e6, "M"), (1e3, "k")):

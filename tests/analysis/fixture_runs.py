@@ -142,6 +142,14 @@ def episodes(values, env="wagner", cl=None, add=None, power=None) -> pd.DataFram
     )
 
 
+def table_episode(m: dict[str, float]) -> pd.DataFrame:
+    """One viscous Table episode (representative or extreme) with the metrics ``m``."""
+    return episodes(
+        [m["return"]], "viscous", cl=[m["cl_l1"]], add=[m["alpha_ddot_l1"]],
+        power=[m["power_mean"]],
+    )  # fmt: skip
+
+
 def wagner_series(kind: str, agent: str, quality: float, n_episodes: int = 1) -> pd.DataFrame:
     """ḧ, α̈, α, α̇, c_L of a plausible episode; ``quality`` ∈ [0, 1] shrinks the lift."""
     tau, frames = 0.1, []
@@ -303,13 +311,7 @@ def _viscous_finals(gain: float, seed: int | None, vort: bool, rng) -> dict:
         finals[label] = (episodes(values, "viscous", cl=np.abs(100 - values) * 4e-3), None, None)
     for label in ("representative", "extreme"):
         m = viscous_metrics(label, gain, seed)
-        ep = episodes(
-            [m["return"]],
-            "viscous",
-            cl=[m["cl_l1"]],
-            add=[m["alpha_ddot_l1"]],
-            power=[m["power_mean"]],
-        )
+        ep = table_episode(m)
         rl_gain = 0.6 if seed is not None else gain
         alpha_scale = 0.0 if (seed is None and gain == 0) else 0.15
         finals[label] = (
@@ -386,13 +388,7 @@ def build_convergence(root: Path) -> None:
             finals = {}
             for label in ("representative", "extreme"):
                 m = convergence_metrics(label, gain, grid)
-                ep = episodes(
-                    [m["return"]],
-                    "viscous",
-                    cl=[m["cl_l1"]],
-                    add=[m["alpha_ddot_l1"]],
-                    power=[m["power_mean"]],
-                )
+                ep = table_episode(m)
                 finals[label] = (ep, None, None)
             write_run(
                 root,

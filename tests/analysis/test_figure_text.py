@@ -61,7 +61,8 @@ def test_a_diverged_box_does_not_set_the_range_and_is_annotated():
 
 
 def test_training_curve_figures_state_line_band_and_smoothing(run_data, tmp_path):
-    assert "10 checkpoints" in plots.CURVE_CAPTION and "s.d. over seeds" in plots.CURVE_CAPTION
+    paper = plots.curve_caption(plots.PAPER_WINDOW)
+    assert "10 checkpoints" in paper and "s.d. over seeds" in paper
     # the window follows the run length: the paper's 10 from 100 checkpoints, none for short runs
     steps = lambda n: pd.DataFrame({"step": range(1, n + 1)})  # noqa: E731
     assert [plots.curve_window(steps(n)) for n in (6, 10, 25, 100, 200)] == [1, 1, 2, 10, 10]
