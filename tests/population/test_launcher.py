@@ -75,3 +75,34 @@ def test_one_submitit_job_per_population(runs):
     assert len(st) == 2 and all(s["state"] == "done" for s in st)
     assert len({s["pid"] for s in st}) == 1  # one population, one submitit job
     assert list((runs / "wagner_curves" / ".submitit").iterdir())
+
+
+def test_slurm_group_composes_and_reaches_submitit(monkeypatch):
+    """``engine=population launcher=slurm hydra.launcher.submitit=slurm`` (README): every key of
+    ``conf/launcher/slurm.yaml`` is a key of the population launcher and reaches submitit."""
+    import submitit
+    from hydra import compose, initialize_config_dir
+    from hydra.utils import instantiate
+
+    from sweep.launch import CONF_DIR
+
+    overrides = ["engine=population", "launcher=slurm", "hydra.launcher.submitit=slurm"]
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=overrides, return_hydra_config=True)
+    launcher = instantiate(cfg.hydra.launcher)
+    launcher.config = cfg
+    seen: dict = {}
+
+    class FakeExecutor:
+        def __init__(self, cluster, **kw):
+            seen.update(cluster=cluster, **kw)
+
+        def update_parameters(self, **kw):
+            seen.update(kw)
+
+    monkeypatch.setattr(submitit, "AutoExecutor", FakeExecutor)
+    launcher._executor()
+    assert seen["cluster"] == "slurm"
+    assert seen["slurm_signal_delay_s"] == cfg.hydra.launcher.signal_delay_s == 300
+    assert seen["slurm_max_num_timeout"] == 5 and seen["timeout_min"] == 1440
+    assert seen["cpus_per_task"] == 1 and seen["slurm_array_parallelism"] == 64

@@ -51,6 +51,9 @@ class PopulationLauncherConf:
     partition: str | None = None
     array_parallelism: int = 256
     max_num_timeout: int = 0
+    # Seconds before the time limit SLURM sends the pre-timeout signal; submitit requeues
+    # the job and its populations resume from their latest checkpoints.
+    signal_delay_s: int | None = None
     # The joblib launcher's keys (launcher=joblib): n_jobs > 0 sets ``processes``.
     n_jobs: int | None = None
     backend: str | None = None
@@ -214,6 +217,8 @@ class PopulationLauncher(Launcher):
             if q.get("partition") is not None:
                 params["slurm_partition"] = q["partition"]
             params["slurm_array_parallelism"] = q.get("array_parallelism", 256)
+            if q.get("signal_delay_s") is not None:
+                params["slurm_signal_delay_s"] = q["signal_delay_s"]
         executor.update_parameters(**params)
         return executor
 

@@ -4,8 +4,8 @@ Each member is one cell × seed with the unchanged run-folder contract
 (docs/run-folder.md): the same files as ``sweep.training.run.run_cell`` writes, its
 checkpoints standard SB3 TD3 zips. A relaunch resumes every unfinished member from its
 latest complete checkpoint (the replay buffer, Adam state and update count included;
-fresh random streams seeded with seed + step, as a single run's resume) and skips the
-finished ones.
+fresh random streams seeded with seed + step, where a single SB3 run restores its streams
+exactly) and skips the finished ones.
 
 Compatible cells share the env (Wagner), observation and action sizes and every TD3
 setting but the seed; their disturbances, budgets and seeds may differ.

@@ -1,6 +1,7 @@
 """Per-member random streams: a member's draws depend on its own seed only.
 
-For member seed s (reseeded with s + step on resume, as SB3's resume does):
+For member seed s (reseeded with s + step on resume: reproducible, not bit-identical to
+going on):
 
 - ``env``: the disturbance generator, ``gymnasium.utils.seeding.np_random(s)``, exactly
   the gymnasium env's ``reset(seed=s)`` stream (one disturbance sequence per episode);
