@@ -165,13 +165,13 @@ def agent_label(agent: str, obs: str | None = None) -> str:
 
 def rl_cell_label(series: Any) -> str:
     """Which RL run a figure shows, from its rows' cell keys: 'RL: trained on smooth, full
-    wake, memory 2, seed 3' (empty without rows)."""
+    wake,⏎memory 2, seed 3' (two lines; empty without rows)."""
     if series is None or len(series) == 0:
         return ""
     row = series.iloc[0]
-    return (
+    return (  # two lines: one would run into the next column's title
         f"RL: trained on {disturbance_label(str(row['disturbance']))}, "
-        f"{obs_label(str(row['obs']))}, memory {int(row['memory'])}, seed {int(row['seed'])}"
+        f"{obs_label(str(row['obs']))},\nmemory {int(row['memory'])}, seed {int(row['seed'])}"
     )
 
 

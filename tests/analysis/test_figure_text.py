@@ -3,6 +3,8 @@ one diverged cell cannot set, the RL cell of an episode figure, summary.md's hea
 
 from __future__ import annotations
 
+import itertools
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -11,6 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from analysis import figures, plots, style, tables
 from analysis.load import load_all
@@ -99,12 +102,13 @@ def test_rl_cell_label_names_training_obs_memory_seed():
 def test_episode_figures_name_the_rl_cell(run_data, tmp_path):
     for spec in figures.FIGURES:
         if spec.name in ("wagner_episodes", "viscous_episodes"):
-            titles = []
+            titles, texts = [], []
             orig = plt.Axes.set_title
 
-            def spy(self, label, *a, _seen=titles, _orig=orig, **k):
+            def spy(self, label, *a, _seen=titles, _texts=texts, _orig=orig, **k):
                 _seen.append(label)
-                return _orig(self, label, *a, **k)
+                _texts.append(_orig(self, label, *a, **k))
+                return _texts[-1]
 
             plt.Axes.set_title = spy
             try:
@@ -112,6 +116,11 @@ def test_episode_figures_name_the_rl_cell(run_data, tmp_path):
             finally:
                 plt.Axes.set_title = orig
             assert any("\nRL: trained on" in t and "seed" in t for t in titles), spec.name
+            # the column titles, as drawn, do not run into each other
+            renderer = FigureCanvasAgg(texts[0].get_figure()).get_renderer()
+            boxes = sorted((t.get_window_extent(renderer) for t in texts), key=lambda b: b.x0)
+            for left, right in itertools.pairwise(boxes):
+                assert left.x1 <= right.x0, (spec.name, titles)
 
 
 def test_summary_md_says_what_it_summarises(run_tree, tmp_path):
