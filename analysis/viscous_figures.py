@@ -289,7 +289,7 @@ def _snapshot_at(snap: dict, t: float, tol: float = 0.02) -> int | None:
 
 def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Vorticity contours at the snapshot times: best RL filled, no control black dotted; the
-    plate in white (no control) and dark grey (RL)."""
+    plate in white (no control) and dark grey (RL). Column titles name the RL run."""
     columns = []
     for label in DETERMINISTIC:
         rl_run = _best_vorticity_run(data, select, label)
@@ -298,10 +298,14 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
         none = next((v for r in none_runs if (v := load_vorticity(r, label)) is not None), None)
         rl = load_vorticity(rl_run, label) if rl_run else None
         if rl is not None or none is not None:
-            columns.append((label, rl, none))
+            rows = select(data.episodes, "rl", [label])
+            cell = rl_cell_label(rows[rows["run"] == rl_run]) if rl is not None else ""
+            columns.append((label, rl, none, cell))
     if not columns:
         return []
-    n_snap = max(len(next(v for v in (rl, none) if v is not None)["t"]) for _, rl, none in columns)
+    n_snap = max(
+        len(next(v for v in (rl, none) if v is not None)["t"]) for _, rl, none, _ in columns
+    )
     white = [patheffects.withStroke(linewidth=2.6, foreground=BLACK)]
     filled = None
     with plt.rc_context(PAPER_RC):
@@ -314,7 +318,7 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
             sharey=True,
             layout="constrained",
         )
-        for j, (label, rl, none) in enumerate(columns):
+        for j, (label, rl, none, cell) in enumerate(columns):
             # Rows follow the longer record: an RL episode that ended on a constraint
             # still leaves the no-control snapshots of the later rows.
             ref = max((v for v in (rl, none) if v is not None), key=lambda v: len(v["t"]))
@@ -328,7 +332,10 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
                     ax.lines[-1].set_path_effects(white)
                 box = {"facecolor": "white", "edgecolor": "none", "pad": 1.0}
                 ax.text(0.01, 0.95, f"$t = {t:.2f}$", transform=ax.transAxes, va="top", bbox=box)
-            axes[0, j].set_title(f"{_letter(j)} {disturbance_label(label)} episode")
+            title = f"{_letter(j)} {disturbance_label(label)} episode"
+            title += f"\n{cell} (filled)" if cell else ""
+            title += "\nno control (dotted)" if none is not None else ""
+            axes[0, j].set_title(title)
             axes[-1, j].set_xlabel(LABELS["x"])
         for ax in axes[:, 0]:
             ax.set_ylabel(LABELS["y"])

@@ -101,7 +101,7 @@ def test_rl_cell_label_names_training_obs_memory_seed():
 
 def test_episode_figures_name_the_rl_cell(run_data, tmp_path):
     for spec in figures.FIGURES:
-        if spec.name in ("wagner_episodes", "viscous_episodes"):
+        if spec.name in ("wagner_episodes", "viscous_episodes", "viscous_vorticity"):
             titles, texts = [], []
             orig = plt.Axes.set_title
 
