@@ -164,8 +164,8 @@ def agent_label(agent: str, obs: str | None = None) -> str:
 
 
 def rl_cell_label(series: Any) -> str:
-    """Which RL run a figure shows, from its rows' cell keys: 'RL: trained on smooth, full
-    wake,⏎memory 2, seed 3' (two lines; empty without rows)."""
+    """Which RL run a figure shows, from its rows' cell keys, on two lines: 'RL: trained on
+    smooth, full wake,' and 'memory 2, seed 3' (empty without rows)."""
     if series is None or len(series) == 0:
         return ""
     row = series.iloc[0]
