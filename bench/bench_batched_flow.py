@@ -8,7 +8,10 @@ divided by (steps × B), from the α = 0 steady state with α̈ = 0 (no pulses, 
 ``bench_solver.py``). The machine is shared, so every round measures ``PlateSolver``
 (numpy + numba, float64) and every batched configuration one after the other, and the
 table gives the median over rounds of each and of its ratio to ``PlateSolver`` in the
-same round. On a GPU the time is taken after ``torch.cuda.synchronize()``.
+same round. The last column is the time of the three full-box LGF solves of a step (FFT
+convolutions, one per stage), timed right after the chunk, over the step's time: the
+FFT floor that batching cannot remove. On a GPU the time is taken after
+``torch.cuda.synchronize()``.
 """
 
 from __future__ import annotations
@@ -53,6 +56,18 @@ def batched_chunk(bs: BatchedPlateSolver, start, steps: int) -> float:
     return (time.perf_counter() - t) / (steps * start.size)
 
 
+def poisson_chunk(bs: BatchedPlateSolver, start, steps: int) -> float:
+    """Per-flow time of the three full-box LGF solves that every IF-HERK step makes (one per
+    stage): the FFT floor of a step, whatever the rest of it costs."""
+    omega = start.omega.clone()
+    sync(bs.device)
+    t = time.perf_counter()
+    for _ in range(3 * steps):
+        bs.poisson(omega)
+    sync(bs.device)
+    return (time.perf_counter() - t) / (steps * start.size)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--batches", type=int, nargs="+", default=[1, 8, 32])
@@ -77,6 +92,7 @@ def main() -> None:
     plate_chunk(plate, steady, 10)
     times = {key: [] for key in configs}
     ratios = {key: [] for key in configs}
+    floors = {key: [] for key in configs}
     ref = []
     for _ in range(args.rounds):
         p = plate_chunk(plate, steady, max(4, args.flow_steps // 4))
@@ -86,17 +102,22 @@ def main() -> None:
             t = batched_chunk(bs, start, steps)
             times[key].append(t)
             ratios[key].append(p / t)
+            floors[key].append(poisson_chunk(bs, start, steps) / t)
     g = plate.grid
     print(
         f"paper grid {g.nx}×{g.ny}, 1 thread, device {args.device}, "
         f"kernels {configs[next(iter(configs))][0].kernels}, {args.rounds} rounds"
     )
     print(f"PlateSolver (numpy+numba, float64): {1e3 * np.median(ref):.2f} ms per step")
-    print("| dtype | B | ms per flow-step | PlateSolver / batched (same round) |")
-    print("|---|---|---|---|")
+    print(
+        "| dtype | B | ms per flow-step | PlateSolver / batched (same round) "
+        "| share of the 3 LGF solves |"
+    )
+    print("|---|---|---|---|---|")
     for (dtype, b), ts in times.items():
         r = np.median(ratios[(dtype, b)])
-        print(f"| {dtype} | {b} | {1e3 * np.median(ts):.2f} | {r:.2f}× |")
+        f = np.median(floors[(dtype, b)])
+        print(f"| {dtype} | {b} | {1e3 * np.median(ts):.2f} | {r:.2f}× | {100 * f:.0f} % |")
     print(
         f"machine: {platform.machine()} {os.cpu_count()} cpus, torch {torch.__version__}, "
         f"numpy {np.__version__}, load {os.getloadavg()[0]:.1f}, "
