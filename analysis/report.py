@@ -1,7 +1,9 @@
 """What ``python -m analysis`` prints: a short summary, or every missing cell with ``-v``.
 
 The summary has one line per figure or table drawn (its files) and one line per figure
-that lacks data (how many cells are missing and the command that produces them). The
+that lacks data (how many cells are missing and the command that produces them); where
+runs of other experiment names (``name=gallery``) were drawn, a line says that the lacking
+ones are the paper's experiments under their own names. The
 suggested commands carry ``runs_dir=<--runs>`` when ``--runs`` is not the default ``runs``,
 so a copied command writes where this analysis reads.
 """
@@ -76,6 +78,12 @@ def _short(results: Sequence[Result], runs_dir: str | None, out: Path) -> list[s
         lines.append(f"  {_title(r):<{width}}  {_files(r, out)}{partial}")
     if lacking:
         lines += ["", f"lacking data ({len(lacking)}; the missing cells with -v):"]
+        others = sorted({r.experiment for r in drawn if r.experiment is not None})
+        if others and any(r.experiment is None for r in lacking):
+            lines.append(
+                "  (these are the paper's experiments under their own names, launched "
+                f"without name=; the figures of {', '.join(others)} are drawn above)"
+            )
     for r in lacking:
         what = "partial" if r.files else "not drawn"
         commands = " ; ".join(with_runs_dir(c, runs_dir) for c in r.commands)

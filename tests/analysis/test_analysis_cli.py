@@ -109,3 +109,18 @@ def test_default_runs_folder_adds_no_runs_dir():
     assert with_runs_dir(cmd, runs_dir_of(Path("runs"))) == cmd
     assert with_runs_dir(cmd, "/data/runs") == cmd + " runs_dir=/data/runs"
     assert with_runs_dir(cmd + " runs_dir=x", "/data/runs") == cmd + " runs_dir=x"
+
+
+def test_short_summary_says_lacking_lines_are_the_canonical_experiments(tmp_path):
+    """With runs of another name drawn (``name=gallery``), the lacking lines of the paper's
+    experiment names say so instead of seeming to contradict the drawn ones."""
+    from analysis.figures import Result
+    from analysis.report import report
+
+    out = tmp_path / "figs"
+    drawn = Result("wagner_boxplots", [out / "gallery_wagner_boxplots.png"], experiment="gallery")
+    lacking = Result("wagner_boxplots", [], ["wagner_boxplots: 30 cells: no runs"], ["cmd"])
+    lines = report([drawn, lacking], tmp_path / "elsewhere", out)
+    note = [ln for ln in lines if "paper's experiments under their own names" in ln]
+    assert len(note) == 1 and "gallery" in note[0]
+    assert not any("own names" in ln for ln in report([lacking], tmp_path, out))
