@@ -298,8 +298,8 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
         none = next((v for r in none_runs if (v := load_vorticity(r, label)) is not None), None)
         rl = load_vorticity(rl_run, label) if rl_run else None
         if rl is not None or none is not None:
-            rows = select(data.episodes, "rl", [label])
-            cell = rl_cell_label(rows[rows["run"] == rl_run]) if rl is not None else ""
+            ep = data.episodes
+            cell = rl_cell_label(ep[ep["run"] == rl_run]) if rl is not None else ""
             columns.append((label, rl, none, cell))
     if not columns:
         return []
