@@ -5,6 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 RUNS    ?= runs
 FIGS    ?= figures
+NAME    ?=
 
 .DEFAULT_GOAL := help
 .PHONY: help install test test-full lint typecheck format demo figures bench clean
@@ -17,7 +18,8 @@ help: ## list the targets and the variables each one reads
 	@echo "  PY    python that creates .venv (install and every target needing it; now: $(PY))"
 	@echo "  RUNS  runs folder: demo writes RUNS/demo, figures reads RUNS (now: $(RUNS))"
 	@echo "  FIGS  figures folder: demo writes FIGS/demo, figures writes FIGS (now: $(FIGS))"
-	@echo "  e.g.  make figures RUNS=/scratch/runs FIGS=/tmp/figs"
+	@echo "  NAME  figures: only the runs launched with name=NAME (comma-separated; now: $(or $(NAME),all))"
+	@echo "  e.g.  make figures RUNS=/scratch/runs FIGS=/tmp/figs NAME=gallery"
 	@echo "Launcher help: .venv/bin/python -m sweep.launch --help"
 
 $(STAMP): pyproject.toml
@@ -49,8 +51,8 @@ format: $(STAMP) ## ruff format and autofix
 demo: $(STAMP) ## TD3 learns a Wagner cell (2 seeds x 12k steps) + baselines + final evaluations + figures (≈ 5 min on 2 cores after install)  [RUNS FIGS]
 	$(BIN)/python -m sweep.demo --runs $(RUNS) --figures $(FIGS)/demo
 
-figures: $(STAMP) ## every figure and table of the paper whose runs exist  [RUNS FIGS]
-	$(BIN)/python -m analysis --runs $(RUNS) --out $(FIGS)
+figures: $(STAMP) ## every figure and table of the paper whose runs exist  [RUNS FIGS NAME]
+	$(BIN)/python -m analysis --runs $(RUNS) --out $(FIGS) $(if $(NAME),--name $(NAME))
 
 bench: $(STAMP) ## benchmarks (print steps/s and ms per step; ≈ 10 minutes)
 	$(BIN)/python bench/bench_wagner.py

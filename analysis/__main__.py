@@ -1,5 +1,6 @@
-"""``python -m analysis --runs DIR --out DIR [--include-incomplete]``: every figure and table
-whose finished runs exist (unfinished ones are listed, and drawn marked on request).
+"""``python -m analysis --runs DIR --out DIR [--name NAME] [--include-incomplete]``: every
+figure and table whose finished runs exist (unfinished ones are listed, and drawn marked on
+request); ``--name`` draws and reports only the runs launched with that ``name=``.
 
 Prints a short summary: one line per figure or table drawn, one line per figure lacking
 data with the command that would produce it (``-v``: each file written and every missing
@@ -14,8 +15,8 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
-from .figures import make_all
-from .load import load_all
+from .figures import make_all, needed_with
+from .load import find_runs, load_all
 from .report import report
 
 
@@ -33,14 +34,37 @@ def main(argv: Sequence[str] | None = None) -> int:
         "summary.md); by default they are left out and listed",
     )
     parser.add_argument(
+        "--name",
+        default=None,
+        help="only the runs launched with this experiment name (name=…; comma-separated for "
+        "several, e.g. gallery or wagner_boxplots): their figures and nothing else is drawn "
+        "or listed as lacking",
+    )
+    parser.add_argument(
         "-v", "--verbose", action="store_true", help="list every file and every missing cell"
     )
     args = parser.parse_args(argv)
     formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
+    names = None
+    if args.name is not None:
+        names = [n.strip() for n in args.name.split(",") if n.strip()]
+        present = sorted({str(r.cell["name"]) for r in find_runs(args.runs) if r.cell.get("name")})
+        unknown = [n for n in names if n not in present]
+        if unknown or not names:
+            print(
+                f"analysis: --name {args.name!r}: no run folders of experiment name "
+                f"{', '.join(unknown) or '(empty)'} under {args.runs}; names there: "
+                f"{', '.join(present) or 'none'}",
+                file=sys.stderr,
+            )
+            return 2
+    # a paper figure drawn for a named experiment also reads the experiments it compares with
+    # (wagner_boxplots: the baselines of wagner_baselines)
+    loaded = None if names is None else set(names) | needed_with(names)
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        data = load_all(args.runs, include_incomplete=args.include_incomplete)
+        data = load_all(args.runs, include_incomplete=args.include_incomplete, names=loaded)
     for w in caught:
         print(f"warning: {w.message}", file=sys.stderr)
     print(
@@ -56,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"incomplete runs ({len(data.incomplete)}), {how}:")
         for run in data.incomplete:
             print(f"  {run.describe()}")
-    results = make_all(data, args.out, formats)
+    results = make_all(data, args.out, formats, names=names)
 
     print("\n".join(report(results, args.runs, args.out, args.verbose)))
     return 0

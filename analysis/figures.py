@@ -15,7 +15,7 @@ the command that produces them) and its drawing function. :func:`make_all` draws
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -226,6 +226,13 @@ FIGURES: tuple[FigureSpec, ...] = (
 CANONICAL_NAMES: frozenset[str] = frozenset(n.experiment for f in FIGURES for n in f.needs)
 
 
+def needed_with(names: Iterable[str]) -> set[str]:
+    """The experiments that the paper figures of any of ``names`` read besides them."""
+    wanted = set(names)
+    needs = [{need.experiment for need in spec.needs} for spec in FIGURES]
+    return set().union(*(names for names in needs if wanted & names))
+
+
 @dataclass
 class Result:
     """What :func:`make_all` did for one figure (and experiment name)."""
@@ -291,10 +298,15 @@ def mark_incomplete(summary, data: RunData):
 
 
 def make_all(
-    data: RunData, out: str | Path, formats: tuple[str, ...] = ("png", "pdf")
+    data: RunData,
+    out: str | Path,
+    formats: tuple[str, ...] = ("png", "pdf"),
+    names: Iterable[str] | None = None,
 ) -> list[Result]:
     """Draw every figure (in ``formats``) and table the runs allow into ``out``; never raises
-    on missing data."""
+    on missing data. ``names``: only the figures of these experiment names (a paper figure
+    when one of the experiments it needs is named, every per-name figure of the others)."""
+    wanted = None if names is None else set(names)
     note = ""
     if data.include_incomplete and data.incomplete:
         listed = "; ".join(r.describe() for r in data.incomplete[:4])
@@ -303,10 +315,12 @@ def make_all(
     target = Output(Path(out), tuple(formats), note)
     results = []
     for spec in FIGURES:
+        if wanted is not None and not wanted & {n.experiment for n in spec.needs}:
+            continue
         files, failure = _draw(spec, data, Selector(spec.roles), target, spec.name)
         lines, commands = _summarize(spec.needs, data)
         results.append(Result(spec.name, files, failure + lines, commands))
-    extra = [n for n in data.names if n not in CANONICAL_NAMES]
+    extra = [n for n in data.names if n not in CANONICAL_NAMES and (wanted is None or n in wanted)]
     for name in extra:
         for spec in FIGURES:
             if spec.per_name and spec.needs:

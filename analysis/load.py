@@ -322,14 +322,22 @@ class RunData:
         return sorted({str(r.cell["name"]) for r in self.runs if r.cell.get("name")})
 
 
-def load_all(runs_dir: str | Path, include_incomplete: bool = False) -> RunData:
+def load_all(
+    runs_dir: str | Path,
+    include_incomplete: bool = False,
+    names: Iterable[str] | None = None,
+) -> RunData:
     """Find the runs below ``runs_dir`` and load their evaluations, episodes and series.
 
     Runs whose ``status.json`` does not say ``done`` (still running, killed, interrupted,
     failed) are left out of every frame unless ``include_incomplete``; either way they are
-    listed in :attr:`RunData.incomplete`.
+    listed in :attr:`RunData.incomplete`. ``names``: only the runs of these experiment
+    names (``name=`` of the launch) are loaded.
     """
     runs = find_runs(runs_dir)
+    if names is not None:
+        wanted = set(names)
+        runs = [r for r in runs if str(r.cell.get("name")) in wanted]
     incomplete = [r for r in runs if not r.complete]
     if not include_incomplete:
         runs = [r for r in runs if r.complete]

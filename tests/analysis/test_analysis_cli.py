@@ -124,3 +124,32 @@ def test_short_summary_says_lacking_lines_are_the_canonical_experiments(tmp_path
     note = [ln for ln in lines if "paper's experiments under their own names" in ln]
     assert len(note) == 1 and "gallery" in note[0]
     assert not any("own names" in ln for ln in report([lacking], tmp_path, out))
+
+
+def test_name_draws_only_that_experiment(run_tree, tmp_path):
+    """``--name demo``: the demo's figures and nothing of the paper's experiments, drawn or
+    listed as lacking; ``--name wagner_boxplots``: that paper figure, read with the baselines
+    it compares with; an unknown name exits 2 naming the names present."""
+    out = tmp_path / "demo"
+    log = analyse(run_tree, out, "--name", "demo").stdout
+    written = {p.name for p in out.iterdir()}
+    assert "demo_wagner_boxplots.png" in written and "demo_wagner_training_curves.png" in written
+    assert all(n.startswith("demo_") or n.startswith("summary") for n in written), written
+    assert "lacking data" not in log and "experiments: demo\n" in log
+    summary = (out / "summary.md").read_text()
+    assert "| demo |" in summary and "| wagner_curves |" not in summary
+
+    out = tmp_path / "boxplots"
+    log = analyse(run_tree, out, "--name", "wagner_boxplots", "--formats", "png").stdout
+    written = {p.name for p in out.iterdir()}
+    assert "wagner_boxplots.png" in written
+    assert not any(n.startswith(("viscous", "demo_", "wagner_training")) for n in written)
+    assert "wagner_baselines" in log.splitlines()[0]  # the baselines it compares with
+    assert "wagner_boxplots  wagner_boxplots.png" in log and "lacking data" not in log
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "analysis", "--runs", str(run_tree), "--name", "demo,gallery"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert "gallery" in proc.stderr and "names there:" in proc.stderr and "demo" in proc.stderr
