@@ -59,11 +59,13 @@ def curve_window(evals) -> int:
     return max(1, min(PAPER_WINDOW, n // 10))
 
 
-def curve_caption(window: int) -> str:
-    """What :func:`training_curve` draws with ``smooth=True`` and ``window``."""
+def curve_caption(window: int, narrow: bool = False) -> str:
+    """What :func:`training_curve` draws with ``smooth=True`` and ``window``; ``narrow``
+    breaks the first line in two (for a figure of one panel column)."""
     smoothing = f"trailing average over {window} checkpoints" if window > 1 else "no smoothing"
+    brk = "\n" if narrow else " "
     return (
-        f"line: mean over seeds (each seed's mean over its evaluation episodes), {smoothing}\n"
+        f"line: mean over seeds{brk}(each seed's mean over its evaluation episodes), {smoothing}\n"
         f"band: ± 1 s.d. over seeds{', same average' if window > 1 else ''}"
     )
 

@@ -38,6 +38,9 @@ from .style import (
 WAGNER_DISTURBANCES = ("smooth", "impulsive")
 RL_TRAINING = ("smooth", "impulsive", "mixed")
 PANEL = "({})"
+# checkpoint evaluations keep the lift limit on, for LQG too: on impulsive episodes LQG's
+# lift spikes end most of them early, so its level there is low (docs/model.md §4.4)
+LQG_LEVEL_LABEL = "LQG, same episodes & limits"
 
 
 def _letter(i: int) -> str:
@@ -59,7 +62,8 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
         fig, axes = plt.subplots(
             2,
             len(columns),
-            figsize=(TEXT_WIDTH * len(columns) / 2, 3.6),
+            # one column: a little over half the text width, so that the legend fits
+            figsize=(TEXT_WIDTH * max(len(columns) / 2, 0.62), 3.6),
             squeeze=False,
             sharex="col",
             layout="constrained",
@@ -78,11 +82,9 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                     plots.training_curve(curve, axes[i, j], color=color, linestyle=ls)
                 handles[label] = Line2D([], [], color=color, linestyle=ls)
             level = _lqg_level(select(data.evaluations, "lqg"), dist)
-            if level is not None:  # the paper's LQG on the same evaluation episodes
+            if level is not None:  # the paper's LQG on the same episodes, same lift limit
                 axes[1, j].axhline(level, color=RED, linestyle=":", linewidth=1.0)
-                handles["LQG, same evaluation episodes"] = Line2D(
-                    [], [], color=RED, linestyle=":", linewidth=1.0
-                )
+                handles[LQG_LEVEL_LABEL] = Line2D([], [], color=RED, linestyle=":", linewidth=1.0)
             axes[0, j].set_title(f"{_letter(j)} trained on {disturbance_label(dist)}")
             axes[1, j].set_xlabel(LABELS["step"])
             for i, value in enumerate(("length", "return")):
@@ -92,8 +94,9 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             handles.values(),
             handles.keys(),
             loc="outside upper center",
-            ncols=min(3, len(handles)),
-            title=plots.curve_caption(window),
+            # one panel column is half the text width: two legend columns fit inside it
+            ncols=min(3 if len(columns) > 1 else 2, len(handles)),
+            title=plots.curve_caption(window, narrow=len(columns) == 1),
             title_fontsize="x-small",
         )
         return save(fig, out, stem)

@@ -151,3 +151,49 @@ def test_training_curves_carry_the_lqg_level_of_the_same_episodes(run_data, tmp_
     flat = [line for lines in drawn[0] for line in lines]
     levels = [ln.get_ydata()[0] for ln in flat if list(ln.get_xdata()) == [0, 1]]
     assert any(abs(v - float(smooth.mean())) < 1e-9 for v in levels), levels
+
+
+def test_single_panel_training_curves_legend_fits_the_figure(run_data, tmp_path):
+    """With one training disturbance the figure is half the text width; its legend (six cells
+    and the LQG level) is laid out in two columns and stays inside the axes' width."""
+    import dataclasses
+
+    import matplotlib.pyplot as plt
+
+    from analysis import wagner_figures as wf
+    from analysis.registry import Output
+
+    spec = {f.name: f for f in figures.FIGURES}["wagner_training_curves"]
+    select = registry.Selector(spec.roles)
+    ev = run_data.evaluations
+    smooth_only = dataclasses.replace(
+        run_data, evaluations=ev[(ev["disturbance"] == "smooth") | (ev["agent"] != "td3")]
+    )
+    seen = []
+    real_save = wf.save
+
+    def keep(fig, out, stem):
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        (legend,) = fig.legends
+        seen.append(
+            (
+                legend,
+                legend.get_window_extent(renderer).width,
+                max(ax.get_window_extent(renderer).x1 for ax in fig.axes)
+                - min(ax.get_tightbbox(renderer).x0 for ax in fig.axes),
+            )
+        )
+        return real_save(fig, out, stem)
+
+    wf.save = keep
+    try:
+        wf.draw_training_curves(smooth_only, select, Output(tmp_path, ("png",)), "curves")
+    finally:
+        wf.save = real_save
+        plt.close("all")
+    (legend, legend_width, axes_width) = seen[0]
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert wf.LQG_LEVEL_LABEL in labels and len(labels) >= 3
+    assert legend._ncols == 2
+    assert legend_width <= axes_width * 1.02, (legend_width, axes_width)
