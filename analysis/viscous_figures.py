@@ -274,11 +274,15 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
         return save(fig, out, stem)
 
 
-def _best_vorticity_run(data: RunData, select: Selector, label: str) -> str | None:
+def _best_vorticity_run(
+    data: RunData, select: Selector, label: str
+) -> tuple[str | None, dict[str, np.ndarray] | None]:
+    """The best RL run among those with readable snapshots of ``label``, and its snapshots
+    (each file is read once)."""
     ep = select(data.episodes, "rl", [label])
-    runs = [r for r in ep["run"].unique() if load_vorticity(r, label) is not None]
-    best = best_seed(ep[ep["run"].isin(runs)])
-    return best[0] if best else None
+    snaps = {r: v for r in ep["run"].unique() if (v := load_vorticity(r, label)) is not None}
+    best = best_seed(ep[ep["run"].isin(list(snaps))])
+    return (best[0], snaps[best[0]]) if best else (None, None)
 
 
 def _snapshot_at(snap: dict, t: float, tol: float = 0.02) -> int | None:
@@ -292,11 +296,10 @@ def draw_vorticity(data: RunData, select: Selector, out: Output, stem: str) -> l
     plate in white (no control) and dark grey (RL). Column titles name the RL run."""
     columns = []
     for label in DETERMINISTIC:
-        rl_run = _best_vorticity_run(data, select, label)
+        rl_run, rl = _best_vorticity_run(data, select, label)
         base = select(data.episodes, "baselines", [label])
         none_runs = [r for r in base.loc[base["agent"] == "none", "run"].unique()]
         none = next((v for r in none_runs if (v := load_vorticity(r, label)) is not None), None)
-        rl = load_vorticity(rl_run, label) if rl_run else None
         if rl is not None or none is not None:
             ep = data.episodes
             cell = rl_cell_label(ep[ep["run"] == rl_run]) if rl is not None else ""

@@ -112,7 +112,23 @@ def test_best_rl_policies_on_viscous_fixture(run_data):
     assert len(best) == 100
     # ... but only seeds 0–2 saved vorticity: the best of those is seed 2
     select = registry.Selector(spec["viscous_vorticity"].roles)
-    assert vf._best_vorticity_run(run_data, select, "representative").endswith("seed_2")
+    run, snaps = vf._best_vorticity_run(run_data, select, "representative")
+    assert run is not None and run.endswith("seed_2")
+    assert snaps is not None and snaps["omega"].shape[0] == len(snaps["t"]) > 0
+    # each snapshot file is read once, the best one included
+    from collections import Counter
+    from unittest import mock
+
+    reads: Counter[str] = Counter()
+    real = vf.load_vorticity
+
+    def counting(r, label):
+        reads[str(r)] += 1
+        return real(r, label)
+
+    with mock.patch.object(vf, "load_vorticity", counting):
+        vf._best_vorticity_run(run_data, select, "representative")
+    assert reads and max(reads.values()) == 1
     # Wagner: best RL seed trained on the episode's disturbance (fixture: seed 0 is best)
     select = registry.Selector(spec["wagner_episodes"].roles)
     best = wf.best_rl_series(run_data, select, "rl", "impulsive", train="impulsive")
