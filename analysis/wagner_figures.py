@@ -94,7 +94,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             handles.values(),
             handles.keys(),
             loc="outside upper center",
-            # one panel column is half the text width: two legend columns fit inside it
+            # one panel column (0.62 of the text width): two legend columns fit inside it
             ncols=min(3 if len(columns) > 1 else 2, len(handles)),
             title=plots.curve_caption(window, narrow=len(columns) == 1),
             title_fontsize="x-small",
