@@ -136,12 +136,32 @@ def test_best_rl_policies_on_viscous_fixture(run_data):
     assert set(best["seed"]) == {0}
 
 
-def test_training_curves_carry_the_lqg_level_of_the_same_episodes(run_data, tmp_path):
-    """The return panels draw LQG's mean return over the checkpoint-evaluation episodes."""
+def _draw_curves(data, select, tmp_path, inspect):
+    """Draw the Wagner training curves; ``inspect(fig)`` of each figure just before saving."""
     import matplotlib.pyplot as plt
 
     from analysis import wagner_figures as wf
     from analysis.registry import Output
+
+    seen = []
+    real_save = wf.save
+
+    def keep(fig, out, stem):
+        seen.append(inspect(fig))
+        return real_save(fig, out, stem)
+
+    wf.save = keep
+    try:
+        wf.draw_training_curves(data, select, Output(tmp_path, ("png",)), "curves")
+    finally:
+        wf.save = real_save
+        plt.close("all")
+    return seen
+
+
+def test_training_curves_carry_the_lqg_level_of_the_same_episodes(run_data, tmp_path):
+    """The return panels draw LQG's mean return over the checkpoint-evaluation episodes."""
+    from analysis import wagner_figures as wf
 
     spec = {f.name: f for f in figures.FIGURES}["wagner_training_curves"]
     select = registry.Selector(spec.roles)
@@ -150,19 +170,8 @@ def test_training_curves_carry_the_lqg_level_of_the_same_episodes(run_data, tmp_
     assert len(smooth) > 0
     assert wf._lqg_level(lqg, "smooth") == pytest.approx(float(smooth.mean()))
     assert wf._lqg_level(lqg.iloc[:0], "smooth") is None
-    drawn = []
-    real_save = wf.save
-
-    def keep(fig, out, stem):
-        drawn.append([ax.get_lines() for ax in fig.axes])
-        return real_save(fig, out, stem)
-
-    wf.save = keep
-    try:
-        wf.draw_training_curves(run_data, select, Output(tmp_path, ("png",)), "curves")
-    finally:
-        wf.save = real_save
-        plt.close("all")
+    lines_of = lambda fig: [ax.get_lines() for ax in fig.axes]  # noqa: E731
+    drawn = _draw_curves(run_data, select, tmp_path, lines_of)
     # panel (1, 0): the returns of the smooth-trained cells and one horizontal LQG line
     flat = [line for lines in drawn[0] for line in lines]
     levels = [ln.get_ydata()[0] for ln in flat if list(ln.get_xdata()) == [0, 1]]
@@ -170,14 +179,11 @@ def test_training_curves_carry_the_lqg_level_of_the_same_episodes(run_data, tmp_
 
 
 def test_single_panel_training_curves_legend_fits_the_figure(run_data, tmp_path):
-    """With one training disturbance the figure is half the text width; its legend (six cells
+    """With one training disturbance the figure is one panel column wide; its legend (six cells
     and the LQG level) is laid out in two columns and stays inside the axes' width."""
     import dataclasses
 
-    import matplotlib.pyplot as plt
-
     from analysis import wagner_figures as wf
-    from analysis.registry import Output
 
     spec = {f.name: f for f in figures.FIGURES}["wagner_training_curves"]
     select = registry.Selector(spec.roles)
@@ -185,30 +191,17 @@ def test_single_panel_training_curves_legend_fits_the_figure(run_data, tmp_path)
     smooth_only = dataclasses.replace(
         run_data, evaluations=ev[(ev["disturbance"] == "smooth") | (ev["agent"] != "td3")]
     )
-    seen = []
-    real_save = wf.save
 
-    def keep(fig, out, stem):
+    def widths(fig):
         fig.canvas.draw()
         renderer = fig.canvas.get_renderer()
         (legend,) = fig.legends
-        seen.append(
-            (
-                legend,
-                legend.get_window_extent(renderer).width,
-                max(ax.get_window_extent(renderer).x1 for ax in fig.axes)
-                - min(ax.get_tightbbox(renderer).x0 for ax in fig.axes),
-            )
+        axes_width = max(ax.get_window_extent(renderer).x1 for ax in fig.axes) - min(
+            ax.get_tightbbox(renderer).x0 for ax in fig.axes
         )
-        return real_save(fig, out, stem)
+        return legend, legend.get_window_extent(renderer).width, axes_width
 
-    wf.save = keep
-    try:
-        wf.draw_training_curves(smooth_only, select, Output(tmp_path, ("png",)), "curves")
-    finally:
-        wf.save = real_save
-        plt.close("all")
-    (legend, legend_width, axes_width) = seen[0]
+    (legend, legend_width, axes_width) = _draw_curves(smooth_only, select, tmp_path, widths)[0]
     labels = [t.get_text() for t in legend.get_texts()]
     assert wf.LQG_LEVEL_LABEL in labels and len(labels) >= 3
     assert legend._ncols == 2
