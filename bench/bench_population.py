@@ -70,9 +70,18 @@ def population_worker(p: int, precision: str, threads: int, seconds: float, seed
     t_collect = time.perf_counter() - t0
     collected = tr.timing.env_steps - steps0
     train = np.ones(p, dtype=bool)
+    episode = max(1, collected // p)
+
+    def owe() -> None:  # a member owes one episode's updates after each rollout
+        for s in schedules:
+            if s.owed <= 0:
+                s.owed = episode
+
+    owe()
     tr.update(train)  # first update (allocations)
     n, t0 = 0, time.perf_counter()
     while n < 2 or time.perf_counter() - t0 < seconds:
+        owe()
         tr.update(train)
         n += 1
     t_update = (time.perf_counter() - t0) / n
