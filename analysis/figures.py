@@ -21,8 +21,8 @@ from pathlib import Path
 
 from . import viscous_figures as vf
 from . import wagner_figures as wf
-from .load import RunData
-from .registry import SEEDS_0_9, Need, Output, Selector, missing
+from .load import RunData, launched_experiment
+from .registry import SEEDS_0_9, Need, Output, Selector, missing, renamed
 from .tables import SUMMARY_HEADING, summary_table, summary_text, write_table
 
 Draw = Callable[[RunData, Selector, Output, str], list[Path]]
@@ -268,6 +268,34 @@ def _summarize(needs: tuple[Need, ...], data: RunData) -> tuple[list[str], list[
     return lines, commands
 
 
+def _launched_needs(data: RunData, name: str) -> Callable[[tuple[Need, ...]], tuple[Need, ...]]:
+    """For the runs of experiment name ``name``: the roles whose cells they must hold.
+
+    A role is checked where some run of ``name`` (finished or not) was launched with the
+    role's experiment (``experiment=wagner_boxplots name=gallery``): then every cell of
+    that experiment is expected under ``name`` and a missing one is reported like a missing
+    canonical cell. Runs of another experiment (``experiment=demo``, a subset by design)
+    set no expectation, and a figure drawn from them reports nothing missing.
+    """
+    runs = [r for r in (*data.runs, *data.incomplete) if r.cell.get("name") == name]
+    launched: dict[str, list] = {}
+    for r in runs:
+        experiment = launched_experiment(r.path)
+        if experiment is not None:
+            launched.setdefault(experiment, []).append(r)
+
+    def checked(needs: tuple[Need, ...]) -> tuple[Need, ...]:
+        out = []
+        for need in needs:
+            mine = launched.get(need.experiment)
+            if mine:
+                scales = {str(r.cell["scale"]) for r in mine if r.cell.get("scale")}
+                out.append(renamed(need, name, scales.pop() if len(scales) == 1 else None))
+        return tuple(out)
+
+    return checked
+
+
 def _draw(
     spec: FigureSpec, data: RunData, select: Selector, out: Output, stem: str
 ) -> tuple[list[Path], list[str]]:
@@ -322,12 +350,14 @@ def make_all(
         results.append(Result(spec.name, files, failure + lines, commands))
     extra = [n for n in data.names if n not in CANONICAL_NAMES and (wanted is None or n in wanted)]
     for name in extra:
+        checked = _launched_needs(data, name)
         for spec in FIGURES:
             if spec.per_name and spec.needs:
                 stem = f"{name}_{spec.name}"
                 files, failure = _draw(spec, data, Selector(spec.roles, name), target, stem)
                 if files or failure:
-                    results.append(Result(spec.name, files, failure, experiment=name))
+                    lines, commands = _summarize(checked(spec.needs), data)
+                    results.append(Result(spec.name, files, failure + lines, commands, name))
     if not data.evaluations.empty:
         summary = summary_table(data.evaluations)
         if note:

@@ -149,6 +149,43 @@ def read_cell(path: Path) -> dict[str, Any]:
     return cell
 
 
+_EXPERIMENT_ARG = re.compile(r"^\+{0,2}experiment=(?P<name>[^\s,]+)$")
+
+
+def launched_experiment(path: str | Path) -> str | None:
+    """The ``experiment=`` option a run folder was launched with, or None.
+
+    Read from Hydra's ``.hydra/overrides.yaml`` in the run folder, else from the launch
+    command in ``command.txt``; None when neither names an experiment or both are
+    unreadable. A run launched as ``experiment=wagner_boxplots name=gallery`` carries the
+    name ``gallery`` in its cell keys; this is how :mod:`analysis` still knows which paper
+    experiment (and so which cells) it belongs to.
+    """
+    import shlex
+
+    path = Path(path)
+    tokens: list[str] = []
+    overrides = path / ".hydra" / "overrides.yaml"
+    try:
+        import yaml
+
+        items = yaml.safe_load(overrides.read_text()) if overrides.exists() else None
+        if isinstance(items, list):
+            tokens = [str(item) for item in items]
+    except Exception:  # a damaged file: fall back to the command
+        tokens = []
+    if not any(_EXPERIMENT_ARG.match(t) for t in tokens):
+        try:
+            tokens = shlex.split((path / "command.txt").read_text())
+        except (OSError, ValueError):
+            tokens = []
+    for token in tokens:
+        m = _EXPERIMENT_ARG.match(token)
+        if m:
+            return m["name"]
+    return None
+
+
 def find_runs(runs_dir: str | Path) -> list[Run]:
     """Every run folder below ``runs_dir``, sorted by path."""
     root = Path(runs_dir)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import itertools
 import logging
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import pandas as pd
@@ -46,6 +46,17 @@ class Need:
         return [
             dict(zip(keys, vals, strict=True)) for vals in itertools.product(*self.filters.values())
         ]
+
+
+def renamed(need: Need, name: str, scale: str | None = None) -> Need:
+    """``need`` for runs launched with its experiment under another name (``experiment=
+    wagner_boxplots name=gallery``): the same cells less the relaxed keys, looked up under
+    ``name``, and the command with ``name=`` (and the runs' ``scale=``) added."""
+    filters = {k: v for k, v in need.filters.items() if k not in need.relax}
+    extra = f" name={name}" + (f" scale={scale}" if scale else "")
+    launch = f"experiment={need.experiment}"
+    command = need.command.replace(launch, launch + extra, 1)
+    return replace(need, experiment=name, filters=filters, command=command, relax=())
 
 
 @dataclass(frozen=True)

@@ -206,3 +206,81 @@ def test_single_panel_training_curves_legend_fits_the_figure(run_data, tmp_path)
     assert wf.LQG_LEVEL_LABEL in labels and len(labels) >= 3
     assert legend._ncols == 2
     assert legend_width <= axes_width * 1.02, (legend_width, axes_width)
+
+
+def _rename(tree, name: str, experiment: str, scale: str = "quick") -> None:
+    """Every run under ``tree/name`` as if launched ``experiment=… name=… scale=…``."""
+    import yaml
+
+    for config in (tree / name).glob("*/seed_*/config.yaml"):
+        doc = yaml.safe_load(config.read_text())
+        doc["cell"].update(name=name, scale=scale)
+        config.write_text(yaml.safe_dump(doc))
+        seed = doc["cell"]["seed"]
+        (config.parent / "command.txt").write_text(
+            f"python -m sweep.launch experiment={experiment} name={name} scale={scale} "
+            f"seed={seed}\n"
+        )
+
+
+def test_renamed_paper_experiment_reports_its_missing_cells(run_tree, tmp_path):
+    """Runs launched ``experiment=wagner_boxplots name=gallery`` are checked against that
+    experiment's cells: a training disturbance left out, or one final file, is reported with
+    a command that writes under the same name and scale."""
+    tree = tmp_path / "runs"
+    shutil.copytree(run_tree / "wagner_boxplots", tree / "gallery")
+    shutil.copytree(run_tree / "wagner_baselines", tree / "gallery", dirs_exist_ok=True)
+    _rename(tree, "gallery", "wagner_boxplots")
+    for cfg in (tree / "gallery").glob("wagner__none__*/seed_*/command.txt"):  # the baselines
+        cfg.write_text("python -m sweep.launch experiment=wagner_baselines name=gallery -m\n")
+    shutil.rmtree(tree / "gallery" / "wagner__smooth__full_wake__m2__td3")
+    (fx.run_dir(tree, "gallery", "wagner", "mixed", "full_wake", 2, "td3", 9)
+     / "final" / "impulsive" / "episodes.csv").unlink()  # fmt: skip
+    out = tmp_path / "figures"
+    results = figures.make_all(load_all(tree), out, formats=("png",), names=["gallery"])
+    box = next(r for r in results if r.figure == "wagner_boxplots" and r.experiment == "gallery")
+    assert (out / "gallery_wagner_boxplots.png").exists()  # drawn, and said to be partial
+    finals = "(final/smooth/episodes.csv, final/impulsive/episodes.csv)"
+    assert box.missing == [
+        f"gallery: env=wagner agent=td3 disturbance=smooth: seeds 0-9 {finals}",
+        f"gallery: env=wagner agent=td3 disturbance=mixed: seeds 9 {finals}",
+    ]
+    assert box.commands == [
+        "python -m sweep.launch experiment=wagner_boxplots name=gallery scale=quick -m seed=0-9"
+    ]
+    # the baselines are there under the same name: nothing missing for them
+    assert not any("agent=none" in line or "agent=lqg" in line for line in box.missing)
+    from analysis.report import report
+
+    text = "\n".join(report(results, tree, out))
+    assert "wagner_boxplots [gallery]" in text and "partial, 2 missing" in text
+    assert "runs_dir=" + str(tree) in text
+
+
+def test_renamed_demo_subset_sets_no_expectation(run_tree, tmp_path):
+    """Runs of another experiment (the demo: one training disturbance by design) are drawn
+    under their name and report nothing missing."""
+    tree = tmp_path / "runs"
+    shutil.copytree(run_tree / "demo", tree / "mine")
+    _rename(tree, "mine", "demo", scale="smoke")
+    results = figures.make_all(load_all(tree), tmp_path / "f", formats=("png",), names=["mine"])
+    mine = [r for r in results if r.experiment == "mine"]
+    drawn = {"wagner_training_curves", "wagner_boxplots", "wagner_episodes"}
+    assert {r.figure for r in mine} == drawn
+    assert all(r.missing == [] and r.files for r in mine)
+
+
+def test_launched_experiment_reads_hydra_overrides_then_the_command(tmp_path):
+    from analysis.load import launched_experiment
+
+    run = tmp_path / "seed_0"
+    (run / ".hydra").mkdir(parents=True)
+    assert launched_experiment(run) is None  # neither file
+    (run / "command.txt").write_text("python -m sweep.launch 'experiment=demo' seed=0\n")
+    assert launched_experiment(run) == "demo"
+    (run / ".hydra" / "overrides.yaml").write_text("- name=gallery\n- experiment=wagner_boxplots\n")
+    assert launched_experiment(run) == "wagner_boxplots"  # Hydra's record first
+    (run / ".hydra" / "overrides.yaml").write_text("- name: [unclosed\n")
+    assert launched_experiment(run) == "demo"  # damaged: the command
+    (run / "command.txt").write_text("python -m sweep.launch env=wagner seed=0\n")
+    assert launched_experiment(run) is None
