@@ -163,27 +163,27 @@ def launched_experiment(path: str | Path) -> str | None:
     """
     import shlex
 
-    path = Path(path)
-    tokens: list[str] = []
-    overrides = path / ".hydra" / "overrides.yaml"
-    try:
-        import yaml
+    import yaml
 
-        items = yaml.safe_load(overrides.read_text()) if overrides.exists() else None
-        if isinstance(items, list):
-            tokens = [str(item) for item in items]
-    except Exception:  # a damaged file: fall back to the command
-        tokens = []
-    if not any(_EXPERIMENT_ARG.match(t) for t in tokens):
+    def named(tokens) -> str | None:
+        for token in tokens:
+            m = _EXPERIMENT_ARG.match(str(token))
+            if m:
+                return m["name"]
+        return None
+
+    path = Path(path)
+    try:  # Hydra's record of the job's overrides first
+        items = yaml.safe_load((path / ".hydra" / "overrides.yaml").read_text())
+        found = named(items) if isinstance(items, list) else None
+    except Exception:  # missing or damaged: the launch command
+        found = None
+    if found is None:
         try:
-            tokens = shlex.split((path / "command.txt").read_text())
+            found = named(shlex.split((path / "command.txt").read_text()))
         except (OSError, ValueError):
-            tokens = []
-    for token in tokens:
-        m = _EXPERIMENT_ARG.match(token)
-        if m:
-            return m["name"]
-    return None
+            pass
+    return found
 
 
 def find_runs(runs_dir: str | Path) -> list[Run]:
