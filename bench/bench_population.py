@@ -8,7 +8,7 @@ train_freq one episode), Wagner env with pressure and memory 2, lift termination
 
 - SB3: ``bench/bench_train.py``'s worker, one single-thread process per core run side by
   side (the project's default local setup), learning-phase steps/s summed.
-- Population, P members (``sweep.population``), in one process with torch's threads (all
+- Population, P members (``sweep.engines.population``), in one process with torch's threads (all
   cores) and, for P ≥ 2, as one single-thread process per core holding P / cores members
   each, run side by side (aggregate summed). Each worker warms up (one random episode, one
   policy episode) and then times (a) the learning-phase collection of that policy episode
@@ -39,12 +39,12 @@ def population_worker(p: int, precision: str, threads: int, seconds: float, seed
     import numpy as np
     import torch
 
-    from sweep.population.buffer import PopulationReplayBuffer
-    from sweep.population.collect import WagnerMembers
-    from sweep.population.learner import PopulationTD3, TD3Settings
-    from sweep.population.schedule import MemberSchedule
-    from sweep.population.streams import MemberStreams
-    from sweep.population.trainer import PopulationTrainer
+    from sweep.engines.population.buffer import PopulationReplayBuffer
+    from sweep.engines.population.collect import WagnerMembers
+    from sweep.engines.population.learner import PopulationTD3, TD3Settings
+    from sweep.engines.population.schedule import MemberSchedule
+    from sweep.engines.population.streams import MemberStreams
+    from sweep.engines.population.trainer import PopulationTrainer
 
     if threads > 0:
         torch.set_num_threads(threads)
@@ -99,9 +99,9 @@ def interleaved(sizes, precisions, repeats: int) -> None:
     from stable_baselines3 import TD3
     from stable_baselines3.common.logger import Logger
 
-    from sweep.envs import make_env
-    from sweep.population.buffer import PopulationReplayBuffer
-    from sweep.population.learner import PopulationTD3, TD3Settings
+    from sweep.cell.options import make_env
+    from sweep.engines.population.buffer import PopulationReplayBuffer
+    from sweep.engines.population.learner import PopulationTD3, TD3Settings
 
     torch.set_num_threads(1)
     env = make_env("wagner", memory=2, obs="pressure", disturbance="smooth")

@@ -29,7 +29,7 @@ def worker(threads: int, steps: int, warmup: int, seed: int) -> None:
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.noise import NormalActionNoise
 
-    from sweep.envs import make_env
+    from sweep.cell.options import make_env
 
     if threads > 0:
         torch.set_num_threads(threads)

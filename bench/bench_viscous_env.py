@@ -20,7 +20,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
-from sweep.envs import make_env
+from sweep.cell.options import make_env
 
 
 def episode(env, seed: int) -> tuple[float, int]:

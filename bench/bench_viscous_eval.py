@@ -4,7 +4,7 @@ torch backend, on the episodes ``experiment=viscous_baselines`` evaluates.
     python bench/bench_viscous_eval.py [--episodes 16] [--gain 0.5] [--disturbance two_pulses]
         [--backends numpy torch:float64 torch:float32] [--batch B]
 
-Runs ``sweep.rollouts.evaluate`` (what ``final_evals`` calls) on the viscous_baselines
+Runs ``sweep.evaluation.rollouts.evaluate`` (what ``final_evals`` calls) on the viscous_baselines
 cell's env spec (memory 4, obs no_wake, forcing authors_code, no lift termination) for
 the final-evaluation seeds 2 000 000 + i, i < episodes, with proportional control of gain
 ``--gain`` (0: no control). Each backend runs twice, in the order given and then reversed,
@@ -26,8 +26,8 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
 from sweep.controllers.base import NoControl, Proportional, lift_index  # noqa: E402
-from sweep.rollouts import evaluate  # noqa: E402
-from sweep.viscous_evaluation import evaluate_viscous_batched  # noqa: E402
+from sweep.evaluation.rollouts import evaluate  # noqa: E402
+from sweep.evaluation.viscous import evaluate_viscous_batched  # noqa: E402
 
 
 def main() -> None:

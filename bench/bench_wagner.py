@@ -20,7 +20,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
-from sweep.envs import make_env
+from sweep.cell.options import make_env
 
 
 def env_steps_per_s(steps: int, via_gym_make: bool = False) -> float:
@@ -92,8 +92,9 @@ def reference_steps_per_s(steps: int) -> float:
 
 def eval_seconds(controller_name: str) -> float:
     """Wall time of 1000 batched episodes (full wake, memory 2) for LQG or an MLP policy."""
-    from sweep.controllers import PolicyController, make_controller
-    from sweep.rollouts import evaluate, spec_lift_index
+    from sweep.controllers import PolicyController
+    from sweep.cell.options import make_controller
+    from sweep.evaluation.rollouts import evaluate, spec_lift_index
 
     spec = dict(env="wagner", disturbance="smooth", obs="full_wake", memory=2)
     if controller_name == "lqg":
@@ -101,7 +102,7 @@ def eval_seconds(controller_name: str) -> float:
     else:
         from stable_baselines3 import TD3
 
-        from sweep.envs import make_env
+        from sweep.cell.options import make_env
 
         model = TD3("MlpPolicy", make_env(**spec), policy_kwargs=dict(net_arch=[400, 300]))
         ctrl = PolicyController(model)

@@ -11,8 +11,8 @@ import argparse
 
 import numpy as np
 
-from sweep.controllers import make_controller
-from sweep.rollouts import evaluate
+from sweep.cell.options import make_controller
+from sweep.evaluation.rollouts import evaluate
 
 
 def main() -> None:

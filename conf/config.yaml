@@ -1,4 +1,4 @@
-# Root config of `python -m sweep.launch`. Every value is typed by sweep.config.SweepConfig.
+# Root config of `python -m sweep.launch`. Every value is typed by sweep.cell.config.SweepConfig.
 # Defaults give the paper's setting: the Wagner env, TD3, paper budgets and fidelity;
 # `forcing` (the viscous env's pulse forcing) is the authors' code's, which the Table needs.
 defaults:

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from sweep.controllers import make_controller
-from sweep.rollouts import RECORD_KEYS, evaluate, evaluate_batched, spec_lift_index
+from sweep.cell.options import make_controller
+from sweep.evaluation.rollouts import RECORD_KEYS, evaluate, evaluate_batched, spec_lift_index
 
 
 @pytest.mark.parametrize(
@@ -58,7 +58,7 @@ def test_records_follow_the_metric_definitions():
 
 def test_batched_viscous_goes_to_the_torch_path():
     """The Wagner array core rejects the viscous env; ``batched=True`` (or backend=torch in
-    the spec) sends it to ``sweep.viscous_evaluation`` instead."""
+    the spec) sends it to ``sweep.evaluation.viscous`` instead."""
     with pytest.raises(ValueError, match="batched evaluation exists for env='wagner' only"):
         evaluate_batched(make_controller("none"), dict(env="viscous"), [0])
     pytest.importorskip("torch")

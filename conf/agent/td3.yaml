@@ -1,7 +1,7 @@
 # SB3 TD3 with the paper's settings (docs/model.md §4): the only place these values live.
 # Every key below `trained` is a stable_baselines3.TD3 constructor argument, except
 # action_noise_std (σ of NormalActionNoise); target_policy_noise follows the fidelity.
-_target_: sweep.training.agents.make_td3
+_target_: sweep.engines.sb3.agents.make_td3
 name: td3
 label: td3
 envs: [wagner, viscous]

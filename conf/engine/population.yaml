@@ -1,5 +1,5 @@
 # @package _global_
-# The population engine (sweep.population): the whole sweep goes to one launcher that
+# The population engine (sweep.engines.population): the whole sweep goes to one launcher that
 # groups compatible TD3 cells (same env, obs, memory, TD3 settings) into populations of
 # at most `max_population` members, each trained in one process; other jobs (baselines)
 # run as single runs. Each member writes its own run folder (docs/run-folder.md).
@@ -10,10 +10,7 @@ engine:
   device: auto          # auto | cpu | cuda
   precision: fp32       # fp32 | bf16 (bf16 matmuls, fp32 weights, Adam state and targets)
   max_population: 30    # members per process
+  threads: 0            # torch threads per population process (0: torch's default)
 hydra:
   launcher:
-    device: ${engine.device}
-    precision: ${engine.precision}
-    max_population: ${engine.max_population}
-    threads: 0          # torch threads per population process (0: torch's default)
     processes: 1        # populations trained side by side (one process each)

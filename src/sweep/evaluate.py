@@ -4,7 +4,7 @@
         [checkpoint=latest|<step>] [series=3] [terminate_on_lift=false] [seed_base=2000000]
         [torch_threads=1]
 
-The writer is :func:`sweep.training.final.final_evaluate` (docs/run-folder.md, ``final/``).
+The writer is :func:`sweep.ledger.final.final_evaluate` (docs/run-folder.md, ``final/``).
 """
 
 from __future__ import annotations
@@ -15,10 +15,11 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from sweep.cell.config import FinalEvalConf
 from sweep.config_errors import ConfigError
-from sweep.training.final import final_evaluate, load_run_config
-from sweep.training.lock import LockHeld, RunLock
-from sweep.training.rundir import RunDir
+from sweep.ledger.final import final_evaluate, load_run_config, run_cell_of
+from sweep.ledger.lock import LockHeld, RunLock
+from sweep.ledger.rundir import RunDir
 
 
 @dataclasses.dataclass
@@ -83,18 +84,16 @@ def main(argv: list[str] | None = None) -> int:
             if not (Path(folder) / "config.yaml").is_file():
                 raise ConfigError(f"run={folder} is not a run folder (it has no config.yaml)")
             with RunLock(folder):  # one writer per run folder, training included
-                cfg = load_run_config(RunDir(folder))
-                dist = args.disturbance or cfg.disturbance.name
-                out = final_evaluate(
-                    folder,
-                    dist,
-                    args.episodes,
-                    args.series,
-                    args.terminate_on_lift,
-                    args.vorticity,
-                    args.seed_base,
-                    args.checkpoint,
+                dist = args.disturbance or load_run_config(RunDir(folder)).disturbance.name
+                fe = FinalEvalConf(
+                    disturbance=dist,
+                    episodes=args.episodes,
+                    series=args.series,
+                    terminate_on_lift=args.terminate_on_lift,
+                    vorticity=args.vorticity,
                 )
+                cell = run_cell_of(folder, (dist,))
+                out = final_evaluate(cell, fe, args.checkpoint, seed_base=args.seed_base)
             print(f"wrote {out}/episodes.csv ({args.episodes} episodes on {dist})")
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -119,7 +119,7 @@ READINGS: dict[str, tuple[str, str, list[dict[str, float]]]] = {
 def no_control(name: str, solver: dict[str, Any] | None = None) -> dict[str, Any]:
     """Return, ‖c_L‖₁ = τΣ|c_L| and length of reading ``name`` without control (a
     solver blow-up ends the episode as a violation, −100)."""
-    from sweep.envs import make_disturbance, make_env
+    from sweep.cell.options import make_disturbance, make_env
 
     _, forcing, ps = READINGS[name]
     box: dict[str, Any] = {k: tuple(v) for k, v in (solver or {}).items() if k in ("xlim", "ylim")}

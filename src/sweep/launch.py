@@ -17,9 +17,9 @@ from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from sweep.config import SweepConfig, register
+from sweep.cell.config import register
 from sweep.config_errors import ConfigError
 
 CONF_DIR = str(Path(__file__).resolve().parents[2] / "conf")
@@ -79,18 +79,22 @@ def _fail(exc: BaseException, code: int) -> None:
 
 @hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
 def main(cfg: DictConfig) -> float | None:
+    import dataclasses
+
     from hydra.types import RunMode
 
-    from sweep.training.lock import LockHeld
-    from sweep.training.run import run_cell
-    from sweep.training.signals import Interrupted
+    from sweep.cell.compose import compose
+    from sweep.engines.sb3.train import run
+    from sweep.ledger.lock import LockHeld
+    from sweep.ledger.signals import Interrupted, stop_on_signals
 
-    obj = resolve_config(cfg)
     out = HydraConfig.get().runtime.output_dir
     command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     multirun = HydraConfig.get().mode == RunMode.MULTIRUN
     try:
-        status = run_cell(obj, out, command)
+        cell = dataclasses.replace(compose(cfg), folder=Path(out))
+        with stop_on_signals():
+            status = run(cell, command)
     except (ConfigError, LockHeld) as exc:
         if multirun:  # Hydra runs the other jobs and fails at the end
             log.error("%s", exc)
@@ -102,25 +106,6 @@ def main(cfg: DictConfig) -> float | None:
     return status.get("steps")
 
 
-def resolve_config(cfg: DictConfig) -> SweepConfig:
-    """The typed config of a composed one, with every evaluation disturbance it names
-    (checkpoint and final evaluations) resolved in its context (its fidelity, forcing…)."""
-    from sweep.components import resolve_option
-
-    obj = OmegaConf.to_object(cfg)
-    assert isinstance(obj, SweepConfig)
-    names = set(obj.disturbance.eval) | {fe.disturbance for fe in obj.final_evals}
-    cap = obj.scale.final_episodes
-    if cap > 0:  # smoke scale: seconds per final evaluation
-        for fe in obj.final_evals:
-            fe.episodes = min(fe.episodes, cap)
-            fe.series = min(fe.series, fe.episodes)
-    obj.eval_disturbances = {
-        n: resolve_option(cfg, "disturbance", n) for n in sorted(names - {obj.disturbance.name})
-    }
-    return obj
-
-
 def hoist_multirun(argv: list[str]) -> list[str]:
     """Put ``-m``/``--multirun`` first: the card's ``env=viscous obs=pressure -m seed=0-9``
     would otherwise split Hydra's positional overrides and fail in argparse."""
@@ -129,8 +114,8 @@ def hoist_multirun(argv: list[str]) -> list[str]:
 
 
 def cli(argv: list[str] | None = None) -> None:
+    from sweep.ledger.lock import LockHeld
     from sweep.preflight import preflight
-    from sweep.training.lock import LockHeld
 
     argv = sys.argv[1:] if argv is None else argv
     if "--help" in argv or "-h" in argv:

@@ -1,8 +1,8 @@
 """The text of ``python -m sweep.launch --help``: the project's own, read at run time.
 
 Every config group is listed with its options (the YAML files under ``conf/<group>/``,
-``default_for_*`` aliases hidden; :func:`sweep.components.options`), the root keys are the
-fields of :class:`sweep.config.SweepConfig`, and the scales show each env's budget
+``default_for_*`` aliases hidden; :func:`sweep.cell.options.options`), the root keys are the
+fields of :class:`sweep.cell.config.SweepConfig`, and the scales show each env's budget
 (``conf/env/<env>.yaml``'s ``budget``). Hydra's stock help stays reachable as
 ``--hydra-help``.
 """
@@ -14,7 +14,7 @@ from dataclasses import MISSING, fields
 
 import yaml
 
-from sweep.components import CONF_DIR, options
+from sweep.cell.options import CONF_DIR, options
 
 # groups in the order a user meets them; any other group found under conf/ follows
 GROUP_ORDER = (
@@ -66,7 +66,7 @@ def root_defaults() -> dict[str, str]:
 
 def root_keys() -> list[tuple[str, str]]:
     """(key, default) of every root key a user may set (``SweepConfig``'s plain fields)."""
-    from sweep.config import SweepConfig  # noqa: PLC0415 (imports Hydra's config store)
+    from sweep.cell.config import SweepConfig  # noqa: PLC0415 (imports Hydra's config store)
 
     data = yaml.safe_load((CONF_DIR / "config.yaml").read_text()) or {}
     out = []

@@ -8,10 +8,11 @@ job (seeds share one composition), and for each job
 1. turns Hydra's composition errors (unknown option, unknown key, a value of the wrong
    type, a sweep without ``-m``) into one :class:`ConfigError` line naming the key, the
    value and the allowed values;
-2. runs :func:`sweep.config.validate` (ranges and cross-group checks);
+2. composes its :class:`~sweep.cell.compose.Cell` (ranges, cross-group checks, every
+   object built once: :func:`sweep.cell.compose.compose`);
 3. checks the job's run folder: a folder that holds another run is refused
-   (:mod:`sweep.training.identity`), and one that a live launch holds is reported
-   (:mod:`sweep.training.lock`) unless ``lock_wait`` asks to wait.
+   (:mod:`sweep.ledger.identity`), and one that a live launch holds is reported
+   (:mod:`sweep.ledger.lock`) unless ``lock_wait`` asks to wait.
 
 Nothing is written: the run folders are made by the jobs themselves.
 """
@@ -24,7 +25,7 @@ from typing import Any
 
 from omegaconf import OmegaConf, open_dict
 
-from sweep.config import SweepConfig, cell_dir, validate
+from sweep.cell.config import SweepConfig
 from sweep.config_errors import ConfigError
 
 MULTIRUN = ("-m", "--multirun")
@@ -79,10 +80,11 @@ def preflight(argv: list[str], conf_dir: str) -> int:  # noqa: C901 (one pass ov
     count. Raises ConfigError (one line) for the first mistake."""
     from hydra import compose, initialize_config_dir
 
-    from sweep.launch import resolve_config
-    from sweep.training.lock import LockHeld, holder
-    from sweep.training.run import check_identity
-    from sweep.training.rundir import RunDir
+    from sweep.cell.compose import compose as compose_cell
+    from sweep.cell.compose import resolve
+    from sweep.ledger.lock import LockHeld, holder
+    from sweep.ledger.rundir import RunDir
+    from sweep.ledger.session import check_identity
 
     conf = Path(conf_dir)
     multirun = bool(argv) and argv[0] in MULTIRUN
@@ -120,17 +122,17 @@ def preflight(argv: list[str], conf_dir: str) -> int:  # noqa: C901 (one pass ov
                 node = composed(list(rest))
                 with open_dict(node):
                     del node["hydra"]
-                cache[rest] = resolve_config(node)
+                cache[rest] = resolve(node)
             cfg: SweepConfig = cache[rest]
             if seed:
                 try:
                     cfg.seed = int(seed[0].partition("=")[2])
                 except ValueError:
                     composed(list(job))  # let Hydra word the type error
-            validate(cfg)
-            folder = Path(cfg.runs_dir) / cell_dir(cfg)
+            cell = compose_cell(cfg)
+            folder = cell.folder
             if (folder / "config.yaml").exists():
-                check_identity(RunDir(folder), cfg, RunDir(folder).status())
+                check_identity(RunDir(folder), cell, RunDir(folder).status())
             held = holder(folder)
             if held is not None and cfg.lock_wait <= 0:
                 raise LockHeld(

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sweep.controllers import make_controller
+from sweep.cell.options import make_controller
 from sweep.controllers.lqg import (
     PAPER_POLES,
     closed_loop_matrix,
@@ -11,7 +11,7 @@ from sweep.controllers.lqg import (
     designed_lqg,
     paper_lqg,
 )
-from sweep.rollouts import evaluate
+from sweep.evaluation.rollouts import evaluate
 
 
 @pytest.mark.parametrize("make", [paper_lqg, designed_lqg])

@@ -4,10 +4,10 @@ episode's readings and the ‖α̈‖₁ column. Each test holds our value and t
 import pytest
 
 from sweep.controllers.base import NoControl, Proportional, lift_index
-from sweep.envs import make_disturbance
+from sweep.cell.options import make_disturbance
 from sweep.extreme_readings import READINGS, no_control
 from sweep.flow import PulseParams
-from sweep.rollouts import evaluate
+from sweep.evaluation.rollouts import evaluate
 
 PAPER_EXTREME_NONE = (-77.2, 1.063)
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sweep.envs import make_disturbance, make_env
+from sweep.cell.options import make_disturbance, make_env
 
 
 def test_plunge_velocity_is_the_gust_profile_at_every_sample_instant():

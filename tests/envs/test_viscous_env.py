@@ -10,11 +10,11 @@ from gymnasium.utils.env_checker import check_env
 
 from sweep.config_errors import ConfigError
 from sweep.controllers.base import NoControl, Proportional, lift_index
-from sweep.envs import make_disturbance, make_env, make_obs
+from sweep.cell.options import make_disturbance, make_env, make_obs
 from sweep.envs.pulses import FORCING, PulseRanges, RandomPulses
 from sweep.envs.viscous import ViscousEnvParams, reward, violations
 from sweep.flow import PulseParams
-from sweep.rollouts import evaluate
+from sweep.evaluation.rollouts import evaluate
 
 TAU = 0.03
 

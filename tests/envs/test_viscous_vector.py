@@ -14,10 +14,10 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv  # noqa: E402
 
 from sweep.config_errors import ConfigError  # noqa: E402
 from sweep.controllers.base import NoControl, Proportional, lift_index  # noqa: E402
-from sweep.envs import make_env  # noqa: E402
+from sweep.cell.options import make_env  # noqa: E402
 from sweep.envs.pulses import RandomPulses  # noqa: E402
 from sweep.envs.viscous_vector import ViscousVectorEnv  # noqa: E402
-from sweep.rollouts import evaluate, evaluate_sequential  # noqa: E402
+from sweep.evaluation.rollouts import evaluate, evaluate_sequential  # noqa: E402
 from tests.envs.test_viscous_env import TABLE_P  # noqa: E402
 
 torch.set_num_threads(1)
@@ -211,7 +211,7 @@ def test_table_columns_through_the_vector_env_equal_viscous_env():
 
 def test_batched_evaluation_reports_progress_per_wave():
     """Long batched viscous evaluations log progress: one call per wave of ``batch``."""
-    from sweep.viscous_evaluation import evaluate_viscous_batched
+    from sweep.evaluation.viscous import evaluate_viscous_batched
 
     spec = {"env": "viscous", "memory": 1, "disturbance": "none", "n_steps": 2}
     calls = []

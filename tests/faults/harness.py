@@ -1,7 +1,7 @@
 """Kill a run at chosen points and compare the relaunched run with an uninterrupted one.
 
 A *case* launches ``python -m sweep.launch`` with ``SWEEP_FAULT`` set (the process signals
-itself at that point, :mod:`sweep.training.faults`), checks how it ended, relaunches it
+itself at that point, :mod:`sweep.ledger.faults`), checks how it ended, relaunches it
 without a fault and returns the folder. :func:`ledger` reads what must be equal: the
 evaluation and training-episode rows without wall times, and every tensor of the final
 model (networks, targets and Adam moments).

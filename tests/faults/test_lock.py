@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from sweep.training.lock import LockHeld, RunLock
+from sweep.ledger.lock import LockHeld, RunLock
 from tests.conftest import ROOT
 from tests.faults import harness
 

@@ -4,7 +4,7 @@ import logging
 import os
 import stat
 
-from sweep.training.rundir import (
+from sweep.ledger.rundir import (
     TRAIN_COLUMNS,
     append_rows,
     atomic_write_text,

@@ -198,7 +198,7 @@ def test_only_the_batched_modules_import_torch():
     import sys
 
     code = (
-        "import sys, sweep.flow, sweep.envs, sweep.envs.viscous, sweep.rollouts\n"
+        "import sys, sweep.flow, sweep.envs, sweep.envs.viscous, sweep.evaluation.rollouts\n"
         "print('torch' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -9,11 +9,11 @@ observations, rewards, terminal observation and bootstrap flags must agree exact
 import numpy as np
 import pytest
 
-from sweep.envs import make_env
-from sweep.population.buffer import PopulationReplayBuffer
-from sweep.population.collect import WagnerMembers
-from sweep.population.schedule import MemberSchedule
-from sweep.population.streams import MemberStreams
+from sweep.cell.options import make_env
+from sweep.engines.population.buffer import PopulationReplayBuffer
+from sweep.engines.population.collect import WagnerMembers
+from sweep.engines.population.schedule import MemberSchedule
+from sweep.engines.population.streams import MemberStreams
 
 BASE = {"env": "wagner", "memory": 2, "obs": "pressure"}
 MEMBER_ENVS = [  # random actions break the lift limit early; a loose limit gives truncations

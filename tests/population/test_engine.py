@@ -13,10 +13,10 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from sweep.config import cell_dir, register
+from sweep.cell.config import cell_dir, register
 from sweep.launch import CONF_DIR
-from sweep.population import trainer as trainer_mod
-from sweep.population.engine import EngineConf, run_population
+from sweep.engines.population import trainer as trainer_mod
+from sweep.engines.population.engine import EngineConf, run_population
 
 register()
 ENGINE = EngineConf(threads=1)
@@ -83,10 +83,10 @@ def test_member_folders_keep_the_run_folder_contract(three_runs):
         assert model.num_timesteps == 800 and model._n_updates > 0
         # The zip's policy is the one the evaluation rows were computed with.
         from sweep.controllers import PolicyController
-        from sweep.training.callbacks import Clock
-        from sweep.training.final import load_run_config
-        from sweep.training.run import checkpoint_rows
-        from sweep.training.rundir import RunDir
+        from sweep.engines.sb3.callbacks import Clock
+        from sweep.ledger.final import load_run_config
+        from sweep.engines.sb3.run import checkpoint_rows
+        from sweep.ledger.rundir import RunDir
 
         c = load_run_config(RunDir(d))
         again = checkpoint_rows(c, PolicyController(model), 800, Clock())

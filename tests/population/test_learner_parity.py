@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 import torch
 
-from sweep.envs import make_env
-from sweep.population.learner import PopulationTD3, TD3Settings
-from sweep.population.sb3_models import load_member, member_policy_state
+from sweep.cell.options import make_env
+from sweep.engines.population.learner import PopulationTD3, TD3Settings
+from sweep.engines.population.sb3_models import load_member, member_policy_state
 
 SETTINGS = TD3Settings(net_arch=(400, 300), batch_size=64)
 REL = 1e-5
@@ -96,7 +96,7 @@ def assert_close_rel(ours, ref, what):
 
 def adam_state(learner, model, p):
     """Compare member p's Adam moments and steps with SB3's optimizers."""
-    from sweep.population.sb3_models import _sb3_moments
+    from sweep.engines.population.sb3_models import _sb3_moments
 
     for name, stacked, critic in (
         ("actor", learner.actor_opt, False),
@@ -192,7 +192,7 @@ def test_member_checkpoint_round_trip(models, tmp_path):
     SB3 reads the same networks and optimizer step counts."""
     from stable_baselines3 import TD3
 
-    from sweep.population.sb3_models import restore_member, save_member
+    from sweep.engines.population.sb3_models import restore_member, save_member
 
     a, b = models
     d = a.observation_space.shape[0]

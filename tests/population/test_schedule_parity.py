@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 from stable_baselines3.common.callbacks import BaseCallback
 
-from sweep.population.buffer import PopulationReplayBuffer
-from sweep.population.collect import WagnerMembers
-from sweep.population.learner import PopulationTD3, TD3Settings
-from sweep.population.schedule import MemberSchedule
-from sweep.population.streams import MemberStreams
-from sweep.population.trainer import Hooks, PopulationTrainer
+from sweep.engines.population.buffer import PopulationReplayBuffer
+from sweep.engines.population.collect import WagnerMembers
+from sweep.engines.population.learner import PopulationTD3, TD3Settings
+from sweep.engines.population.schedule import MemberSchedule
+from sweep.engines.population.streams import MemberStreams
+from sweep.engines.population.trainer import Hooks, PopulationTrainer
 
 N_STEPS, TOTAL, STARTS, EVERY = 200, 900, 150, 300
 SETTINGS = TD3Settings(net_arch=(8,), batch_size=4)

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from sweep.components import BUILT_GROUPS as BUILT
-from sweep.components import fits
-from sweep.config import SweepConfig, cell_dir, env_spec, register, validate
+from sweep.cell.options import BUILT_GROUPS as BUILT
+from sweep.cell.options import fits
+from sweep.cell.config import SweepConfig, cell_dir, env_spec, register, validate
 from sweep.config_errors import ConfigError
 from sweep.envs import ENVS
 from sweep.launch import CONF_DIR, resolve_config
-from sweep.training.agents import td3_kwargs
+from sweep.engines.sb3.agents import td3_kwargs
 
 register()
 GROUPS = (
@@ -73,12 +73,12 @@ def episode(env, seed=3, steps=4):
 def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, tmp_path):
     """Compose the option with an env it fits, build what it names, write the run's
     config.yaml and rebuild the env from config.yaml alone: the same episode."""
-    from sweep.config import env_spec
-    from sweep.envs import make_env
-    from sweep.training.agents import baseline_controller
-    from sweep.training.final import load_run_config
-    from sweep.training.run import write_config
-    from sweep.training.rundir import RunDir
+    from sweep.cell.config import env_spec
+    from sweep.cell.options import make_env
+    from sweep.engines.sb3.agents import baseline_controller
+    from sweep.ledger.final import load_run_config
+    from sweep.engines.sb3.run import write_config
+    from sweep.ledger.rundir import RunDir
 
     over = [f"{group}={opt}"] if group != "env" else []
     if (group, opt) == ("disturbance", "custom"):
@@ -127,8 +127,8 @@ def test_config_yaml_records_every_constant_of_both_pomdps():
 def test_sensors_on_the_command_line():
     cfg = load("obs=pressure", "obs.sensors=[-0.25,0,0.25,0.4]")
     validate(cfg)
-    from sweep.config import env_spec
-    from sweep.envs import make_env
+    from sweep.cell.config import env_spec
+    from sweep.cell.options import make_env
 
     env = make_env(**env_spec(cfg))
     assert env.obs_names == ("alpha", "alpha_dot", "lift", "dp@-0.25", "dp@0", "dp@0.25", "dp@0.4")
@@ -168,7 +168,7 @@ def test_td3_kwargs_equal_the_paper(fidelity, target_noise):
     assert kw["seed"] == 7 and kw["replay_buffer_kwargs"]["handle_timeout_termination"]
     from stable_baselines3 import TD3
 
-    from sweep.envs import make_env
+    from sweep.cell.options import make_env
 
     model = TD3(env=make_env(**env_spec(cfg)), **kw)  # SB3 accepts them all
     assert model.train_freq.frequency == 1 and model.train_freq.unit.value == "episode"

@@ -2,7 +2,7 @@
 
 import yaml
 
-from sweep.components import CONF_DIR, options
+from sweep.cell.options import CONF_DIR, options
 from sweep.launch_help import groups
 from tests.conftest import launch
 

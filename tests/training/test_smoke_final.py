@@ -6,7 +6,7 @@ import json
 
 import yaml
 
-from sweep.components import CONF_DIR
+from sweep.cell.options import CONF_DIR
 from tests.conftest import launch
 
 CELL = "viscous__two_pulses__no_wake__m4__none"

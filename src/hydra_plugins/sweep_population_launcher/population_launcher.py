@@ -2,11 +2,13 @@
 
 Selected by ``engine=population`` (``conf/engine/population.yaml`` overrides
 ``hydra/launcher``). Every job's config is composed as Hydra's basic launcher composes
-it, and its run folder is the job's ``hydra.sweep.dir/hydra.sweep.subdir``; TD3 jobs are
-grouped by ``sweep.population.engine.compatibility_key`` into populations of at most
-``max_population`` members (``run_population``), and every other job (baselines, the
-viscous env) runs as a single run (``run_cell``). Populations run one after another in
-this process, or side by side in ``processes`` worker processes.
+it and becomes its :class:`~sweep.cell.compose.Cell` (its folder the job's
+``hydra.sweep.dir/hydra.sweep.subdir``); TD3 cells are grouped by
+``sweep.engines.population.engine.compatibility_key`` into populations of at most
+``engine.max_population`` members (``run_population``), and every other job (baselines)
+runs as a single SB3-engine run. Populations run one after another in this process, or
+side by side in ``processes`` worker processes. The engine's settings are the job's own
+``engine`` keys (one definition: ``sweep.cell.config.EngineConf``).
 """
 
 import copy
@@ -27,16 +29,12 @@ from hydra.core.utils import JobReturn, JobStatus, configure_log, setup_globals
 from hydra.plugins.launcher import Launcher
 from omegaconf import DictConfig, OmegaConf, open_dict, read_write
 
-log = logging.getLogger("sweep.population")
+log = logging.getLogger("sweep.engines.population")
 
 
 @dataclass
 class PopulationLauncherConf:
     _target_: str = "hydra_plugins.sweep_population_launcher.population_launcher.PopulationLauncher"
-    device: str = "auto"
-    precision: str = "fp32"
-    max_population: int = 30
-    threads: int = 0
     processes: int = 1
     # One submitit job per population (and per single run): None | local | slurm. The
     # fields below take the `launcher` group's values (conf/launcher/slurm*.yaml).
@@ -65,41 +63,35 @@ ConfigStore.instance().store(
 )
 
 
-def _train_group(cfgs, dirs, engine, command) -> list[dict]:
-    from sweep.population.engine import run_population
+def _train_group(cells, engine, command) -> list[dict]:
+    from sweep.engines.population.engine import run_population
+    from sweep.ledger.signals import stop_on_signals
 
-    return run_population(cfgs, dirs, engine, command)
+    with stop_on_signals():
+        return run_population(cells, engine, command)
 
 
-def _single(cfg, out_dir, command) -> dict:
-    from sweep.training.run import run_cell
+def _single(cell, command) -> dict:
+    from sweep.engines.sb3.train import run
+    from sweep.ledger.signals import stop_on_signals
 
-    return run_cell(cfg, out_dir, command)
+    with stop_on_signals():
+        return run(cell, command)
 
 
 class PopulationLauncher(Launcher):
     def __init__(
         self,
-        device: str = "auto",
-        precision: str = "fp32",
-        max_population: int = 30,
-        threads: int = 0,
         processes: int = 1,
         submitit: str | None = None,
         n_jobs: int | None = None,
         **queue: Any,
     ) -> None:
-        from sweep.population.engine import EngineConf
-
-        self.engine = EngineConf(
-            device=device, precision=precision, max_population=max_population, threads=threads
-        )
         cores = os.cpu_count() or 1
         if n_jobs:  # launcher=joblib: its n_jobs (−1: all cores) sets the processes
             processes = n_jobs if n_jobs > 0 else cores + 1 + n_jobs
         self.processes = max(1, int(processes))
-        if threads == 0 and self.processes > 1:  # share the cores, never oversubscribe
-            self.engine.threads = max(1, cores // self.processes)
+        self.cores = cores
         if submitit not in (None, "local", "slurm"):
             raise ValueError(f"hydra.launcher.submitit must be local or slurm, got {submitit!r}")
         self.submitit = submitit
@@ -111,7 +103,9 @@ class PopulationLauncher(Launcher):
         self.config, self.hydra_context = config, hydra_context
 
     def _jobs(self, job_overrides, initial_job_idx):
-        from sweep.launch import resolve_config  # noqa: PLC0415 (the plugin loads before sweep)
+        import dataclasses  # noqa: PLC0415
+
+        from sweep.cell.compose import compose  # noqa: PLC0415 (the plugin loads before sweep)
 
         jobs = []
         for i, overrides in enumerate(job_overrides):
@@ -129,11 +123,15 @@ class PopulationLauncher(Launcher):
             task = copy.deepcopy(sweep_config)  # what Hydra's run_job gives the task function
             with read_write(task), open_dict(task):
                 del task["hydra"]
-            jobs.append((idx, list(overrides), sweep_config, resolve_config(task), out))
+            cell = dataclasses.replace(compose(task), folder=out)
+            jobs.append((idx, list(overrides), sweep_config, cell, out))
         return jobs
 
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
-        from sweep.population.engine import compatibility_key
+        import dataclasses  # noqa: PLC0415
+
+        from sweep.engines.population.engine import compatibility_key, population_refusal
+        from sweep.ledger.signals import Interrupted
 
         setup_globals()
         configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
@@ -143,12 +141,21 @@ class PopulationLauncher(Launcher):
         groups: dict[tuple, list] = {}
         singles = []
         for job in jobs:
-            cfg = job[3]
-            if cfg.agent.name == "td3" and cfg.env.name == "wagner":  # the batched env
-                groups.setdefault(compatibility_key(cfg), []).append(job)
-            else:
+            cell = job[3]
+            if not cell.trained:
                 singles.append(job)
-        size = max(1, self.engine.max_population)
+                continue
+            why = population_refusal(cell)
+            if why is not None:
+                from sweep.config_errors import ConfigError  # noqa: PLC0415
+
+                raise ConfigError(why)
+            groups.setdefault(compatibility_key(cell), []).append(job)
+        engine = jobs[0][3].config.engine if jobs else None
+        if engine is not None and engine.threads == 0 and self.processes > 1:
+            # share the cores, never oversubscribe
+            engine = dataclasses.replace(engine, threads=max(1, self.cores // self.processes))
+        size = max(1, engine.max_population if engine is not None else 1)
         chunks = [g[i : i + size] for g in groups.values() for i in range(0, len(g), size)]
         log.info(
             "%d jobs: %d populations (at most %d members) and %d single runs",
@@ -158,10 +165,9 @@ class PopulationLauncher(Launcher):
             len(singles),
         )
         results: dict[int, object] = {}
-        tasks = [
-            (_train_group, ([j[3] for j in c], [j[4] for j in c], self.engine, command), c)
-            for c in chunks
-        ] + [(_single, (j[3], j[4], command), [j]) for j in singles]
+        tasks = [(_train_group, ([j[3] for j in c], engine, command), c) for c in chunks] + [
+            (_single, (j[3], command), [j]) for j in singles
+        ]
         if self.submitit is not None:
             executor = self._executor()
             with executor.batch():
@@ -169,8 +175,12 @@ class PopulationLauncher(Launcher):
             for job, members in submitted:
                 self._collect(results, members, None, None, job)
         elif self.processes == 1:
-            for fn, args, members in tasks:
-                self._collect(results, members, fn, args)
+            try:
+                for fn, args, members in tasks:
+                    self._collect(results, members, fn, args)
+            except Interrupted as exc:  # the members say interrupted; a relaunch resumes
+                log.warning("%s; status.json says interrupted, relaunch to resume", exc)
+                raise SystemExit(128 + exc.signum) from None
         else:
             with ProcessPoolExecutor(self.processes, mp_context=get_context("spawn")) as pool:
                 futures = [(pool.submit(fn, *args), members) for fn, args, members in tasks]

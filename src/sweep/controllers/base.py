@@ -84,3 +84,10 @@ class PolicyController:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         return self.model.predict(observation, deterministic=deterministic)
+
+    @classmethod
+    def load(cls, path: Any, algorithm: str = "TD3") -> PolicyController:
+        """The policy of a saved SB3 model (``model.zip`` or ``model_<step>.zip``)."""
+        import stable_baselines3  # noqa: PLC0415 (only to read a saved policy)
+
+        return cls(getattr(stable_baselines3, algorithm).load(path, device="cpu"))

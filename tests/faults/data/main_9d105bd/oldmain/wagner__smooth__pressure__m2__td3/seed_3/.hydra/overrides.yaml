@@ -1,0 +1,12 @@
+- env=wagner
+- disturbance=smooth
+- obs=pressure
+- memory=2
+- scale=smoke
+- scale.eval_every=100
+- total_steps=400
+- progress=off
+- seed=3
+- name=oldmain
+- runs_dir=/tmp/oldmain
+- 'final_evals=[{disturbance: smooth, episodes: 4, series: 1}]'
