@@ -5,6 +5,11 @@ request); ``--name`` draws and reports only the runs launched with that ``name=`
 Prints a short summary: one line per figure or table drawn, one line per figure lacking
 data with the command that would produce it (``-v``: each file written and every missing
 cell). Exits 0 on partial or no data.
+
+``python -m analysis publish --runs DIR --to DEST [--include-incomplete]`` copies the
+finished run folders' compact files (no models, checkpoints or buffers) into ``DEST``
+(``results/runs`` in the repository), from which the same figures are drawn:
+:mod:`analysis.publish`.
 """
 
 from __future__ import annotations
@@ -17,10 +22,14 @@ from pathlib import Path
 
 from .figures import make_all, needed_with
 from .load import find_runs, load_all
+from .publish import main as publish_main
 from .report import report
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["publish"]:
+        return publish_main(argv[1:])
     parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
