@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from sweep.cell.options import make_controller
-from sweep.evaluation.rollouts import RECORD_KEYS, evaluate, evaluate_batched, spec_lift_index
+from sweep.cell.options import make_controller, resolve_spec
+from sweep.evaluation.records import RECORD_KEYS
+from sweep.evaluation.rollouts import evaluate, evaluate_batched, spec_lift_index
 
 
 @pytest.mark.parametrize(
@@ -28,6 +29,7 @@ from sweep.evaluation.rollouts import RECORD_KEYS, evaluate, evaluate_batched, s
 )
 @pytest.mark.parametrize("terminate", [False, True])
 def test_batched_equals_sequential(spec, controller, kw, terminate):
+    spec = resolve_spec(spec)
     ctrl = make_controller(controller, spec_lift_index(spec), **kw)
     seeds = range(100, 150)
     rb, sb = evaluate(ctrl, spec, seeds, terminate, series=50, batched=True)
@@ -46,7 +48,7 @@ def test_batched_equals_sequential(spec, controller, kw, terminate):
 
 
 def test_records_follow_the_metric_definitions():
-    spec = dict(env="wagner", disturbance="smooth")
+    spec = resolve_spec(dict(env="wagner", disturbance="smooth"))
     recs, series = evaluate(make_controller("none"), spec, [0, 1], series=2)
     for rec, s in zip(recs, series, strict=True):
         assert tuple(rec) == RECORD_KEYS
@@ -60,9 +62,9 @@ def test_batched_viscous_goes_to_the_torch_path():
     """The Wagner array core rejects the viscous env; ``batched=True`` (or backend=torch in
     the spec) sends it to ``sweep.evaluation.viscous`` instead."""
     with pytest.raises(ValueError, match="batched evaluation exists for env='wagner' only"):
-        evaluate_batched(make_controller("none"), dict(env="viscous"), [0])
+        evaluate_batched(make_controller("none"), resolve_spec(dict(env="viscous")), [0])
     pytest.importorskip("torch")
-    spec = dict(env="viscous", n_steps=2, disturbance="none")
+    spec = resolve_spec(dict(env="viscous", n_steps=2, disturbance="none"))
     (rec,), _ = evaluate(make_controller("none"), spec, [0], batched=True)
     (ref,), _ = evaluate(make_controller("none"), spec, [0], batched=False)
     assert rec == pytest.approx(ref, rel=1e-10)

@@ -125,7 +125,7 @@ def no_control(name: str, solver: dict[str, Any] | None = None) -> dict[str, Any
     box: dict[str, Any] = {k: tuple(v) for k, v in (solver or {}).items() if k in ("xlim", "ylim")}
     dist = make_disturbance("custom", "viscous", forcing=forcing, pulses=ps, **box)
     env = make_env("viscous", disturbance=dist, terminate_on_lift=False, solver=dict(solver or {}))
-    tau = env.unwrapped.params.tau  # type: ignore[attr-defined]
+    tau = env.unwrapped.params.tau
     env.reset(seed=0)
     ret, cl, n, done = 0.0, 0.0, 0, False
     info: dict[str, Any] = {}

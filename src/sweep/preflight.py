@@ -130,6 +130,12 @@ def preflight(argv: list[str], conf_dir: str) -> int:  # noqa: C901 (one pass ov
                 except ValueError:
                     composed(list(job))  # let Hydra word the type error
             cell = compose_cell(cfg)
+            if cell.config.engine.name == "population":
+                from sweep.engines.population.engine import population_refusal
+
+                why = population_refusal(cell)
+                if why is not None:
+                    raise ConfigError(why)
             folder = cell.folder
             if (folder / "config.yaml").exists():
                 check_identity(RunDir(folder), cell, RunDir(folder).status())

@@ -59,7 +59,9 @@ def imports(path: Path, name: str, known: set[str]) -> set[str]:
             if node.level:
                 up = package.split(".")[: len(package.split(".")) - node.level + 1]
                 base = ".".join([*up, base] if base else up)
-            targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in known else base for a in node.names]
+            targets = [
+                f"{base}.{a.name}" if f"{base}.{a.name}" in known else base for a in node.names
+            ]
         else:
             continue
         for t in targets:
@@ -68,6 +70,11 @@ def imports(path: Path, name: str, known: set[str]) -> set[str]:
             if t and t != name:
                 out.add(t)
     return out
+
+
+def _member(base: str, name: str, known: set[str]) -> str:
+    """``from base import name``: the module ``base.name`` if there is one, else ``base``."""
+    return f"{base}.{name}" if f"{base}.{name}" in known else base
 
 
 def graph() -> dict[str, set[str]]:
@@ -81,7 +88,7 @@ def layer(module: str) -> int:
     return LAYERS[best]
 
 
-def cycles(g: dict[str, set[str]]) -> list[list[str]]:
+def cycles(g: dict[str, set[str]]) -> list[list[str]]:  # noqa: C901 (Tarjan, one function)
     """Strongly connected components of more than one module (Tarjan)."""
     index: dict[str, int] = {}
     low: dict[str, int] = {}

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sweep.cell.options import make_controller
+from sweep.cell.options import make_controller, resolve_spec
 from sweep.controllers.lqg import (
     PAPER_POLES,
     closed_loop_matrix,
@@ -45,7 +45,9 @@ def test_removing_the_delay_changes_the_loop():
 
 
 def _median_return(name, disturbance, n=1000):
-    recs, _ = evaluate(make_controller(name), dict(env="wagner", disturbance=disturbance), range(n))
+    recs, _ = evaluate(
+        make_controller(name), resolve_spec(dict(env="wagner", disturbance=disturbance)), range(n)
+    )
     return np.median([r["return"] for r in recs])
 
 

@@ -3,11 +3,11 @@ episode's readings and the ‖α̈‖₁ column. Each test holds our value and t
 
 import pytest
 
+from sweep.cell.options import make_disturbance, resolve_spec
 from sweep.controllers.base import NoControl, Proportional, lift_index
-from sweep.cell.options import make_disturbance
+from sweep.evaluation.rollouts import evaluate
 from sweep.extreme_readings import READINGS, no_control
 from sweep.flow import PulseParams
-from sweep.evaluation.rollouts import evaluate
 
 PAPER_EXTREME_NONE = (-77.2, 1.063)
 
@@ -35,7 +35,7 @@ def test_readings_r0_and_r7_are_the_named_extreme_disturbances():
 def test_extreme_no_control_on_the_paper_grid_is_17_percent_above_the_paper():
     """disturbance=extreme (the default reading): ‖c_L‖₁ = 1.246 against the paper's 1.063;
     without control the return is 100 − ‖c_L‖₁/(τ s_L) exactly."""
-    spec = {"env": "viscous", "memory": 4, "disturbance": "extreme"}
+    spec = resolve_spec({"env": "viscous", "memory": 4, "disturbance": "extreme"})
     (rec,), _ = evaluate(NoControl(), spec, [0])
     assert rec["cl_l1"] == pytest.approx(1.2462, abs=2e-4)
     assert rec["return"] == pytest.approx(100 - rec["cl_l1"] / (0.03 * 0.2), abs=1e-9)
@@ -77,7 +77,7 @@ RATIO = 2.0163
 
 @pytest.mark.parametrize("gain", sorted(PAPER_ALPHA_DDOT))
 def test_alpha_ddot_norm_is_ours_and_the_paper_column_is_2_0163_times_it(gain):
-    spec = {"env": "viscous", "memory": 4, "disturbance": "representative"}
+    spec = resolve_spec({"env": "viscous", "memory": 4, "disturbance": "representative"})
     (rec,), (series,) = evaluate(Proportional(gain, lift_index(3, 4)), spec, [0], series=1)
     ours = rec["alpha_ddot_l1"]
     assert ours == pytest.approx(0.03 * abs(series["alpha_ddot"]).sum(), rel=1e-12)

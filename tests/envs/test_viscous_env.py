@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
+from sweep.cell.options import make_disturbance, make_env, make_obs, resolve_spec
 from sweep.config_errors import ConfigError
 from sweep.controllers.base import NoControl, Proportional, lift_index
-from sweep.cell.options import make_disturbance, make_env, make_obs
 from sweep.envs.pulses import FORCING, PulseRanges, RandomPulses
 from sweep.envs.viscous import ViscousEnvParams, reward, violations
-from sweep.flow import PulseParams
 from sweep.evaluation.rollouts import evaluate
+from sweep.flow import PulseParams
 
 TAU = 0.03
 
@@ -134,7 +134,7 @@ def test_pitch_angle_limit_ends_the_episode_with_the_penalty():
 
 def test_representative_episode_matches_the_paper_table():
     """No control: the Table's return 58.8 and ‖c_L‖₁ = 0.247 (docs/model.md §3 tight check)."""
-    spec = {"env": "viscous", "memory": 4, "disturbance": "representative"}
+    spec = resolve_spec({"env": "viscous", "memory": 4, "disturbance": "representative"})
     (rec,), _ = evaluate(NoControl(), spec, [0])
     print(f"representative, no control: return {rec['return']:.2f}, ‖c_L‖₁ {rec['cl_l1']:.4f}")
     assert abs(rec["return"] - 58.8) < 1.0
@@ -156,7 +156,7 @@ TABLE_P = {
 @pytest.mark.slow
 @pytest.mark.parametrize("gain", sorted(TABLE_P))
 def test_representative_p_control_matches_the_table(gain):
-    spec = {"env": "viscous", "memory": 4, "disturbance": "representative"}
+    spec = resolve_spec({"env": "viscous", "memory": 4, "disturbance": "representative"})
     ctrl = Proportional(gain, lift_index(3, 4))  # a = −K_p c_L/0.2 (the lift observation)
     (rec,), _ = evaluate(ctrl, spec, [0])
     ret, cl, cp = TABLE_P[gain]
@@ -169,7 +169,7 @@ def test_representative_p_control_matches_the_table(gain):
 
 @pytest.mark.slow
 def test_extreme_episode_no_control_within_30_percent():
-    spec = {"env": "viscous", "memory": 4, "disturbance": "extreme"}
+    spec = resolve_spec({"env": "viscous", "memory": 4, "disturbance": "extreme"})
     (rec,), _ = evaluate(NoControl(), spec, [0])
     print(f"extreme, no control: return {rec['return']:.2f}, ‖c_L‖₁ {rec['cl_l1']:.4f}")
     assert abs(rec["cl_l1"] - 1.063) < 0.3 * 1.063 and rec["length"] == 100
@@ -306,7 +306,7 @@ def test_vorticity_snapshots_on_request():
         "vorticity_times": [0.0, 0.09, 0.3],
         "n_steps": 10,
     }
-    _, (series,) = evaluate(NoControl(), spec, [0], series=1)
+    _, (series,) = evaluate(NoControl(), resolve_spec(spec), [0], series=1)
     v = series["vorticity"]
     assert set(v) == {"x", "y", "t", "omega", "alpha"}
     np.testing.assert_allclose(v["t"], [0.0, 0.09, 0.3], atol=1e-12)

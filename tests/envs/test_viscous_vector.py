@@ -12,9 +12,10 @@ torch = pytest.importorskip("torch")
 import gymnasium as gym  # noqa: E402
 from gymnasium.vector import AutoresetMode, SyncVectorEnv  # noqa: E402
 
+from sweep.cell.options import make_env, resolve_spec  # noqa: E402
+from sweep.cell.options import viscous_vector_entry as vector_env  # noqa: E402
 from sweep.config_errors import ConfigError  # noqa: E402
 from sweep.controllers.base import NoControl, Proportional, lift_index  # noqa: E402
-from sweep.cell.options import make_env  # noqa: E402
 from sweep.envs.pulses import RandomPulses  # noqa: E402
 from sweep.envs.viscous_vector import ViscousVectorEnv  # noqa: E402
 from sweep.evaluation.rollouts import evaluate, evaluate_sequential  # noqa: E402
@@ -26,7 +27,7 @@ F32_TOL = dict(rtol=4e-7, atol=1e-7)  # observations are float32 in both envs (2
 
 
 def run_both(kwargs, memory, n, steps, policy, seed=11):
-    vec = ViscousVectorEnv(n, memory=memory, **kwargs)
+    vec = vector_env(n, memory=memory, **kwargs)
     ref = SyncVectorEnv([lambda: make_env("viscous", memory=memory, **kwargs)] * n)
     out = []
     for env in (vec, ref):
@@ -88,7 +89,7 @@ def test_blow_up_of_one_member_matches_viscous_env():
 
 
 def test_vector_env_conventions():
-    env = ViscousVectorEnv(3, memory=2, obs="pressure", disturbance="three_pulses", n_steps=2)
+    env = vector_env(3, memory=2, obs="pressure", disturbance="three_pulses", n_steps=2)
     assert env.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     assert env.single_observation_space.shape == (20,)
     assert env.observation_space.shape == (3, 20) and env.action_space.shape == (3, 1)
@@ -136,7 +137,7 @@ def test_backend_and_dtype_are_checked():
 
 def test_batched_evaluation_equals_sequential_with_vorticity():
     one = RandomPulses(1, ranges={"first_t0": 0.1})
-    spec = {"env": "viscous", "memory": 4, "obs": "pressure", "disturbance": one}
+    spec = resolve_spec({"env": "viscous", "memory": 4, "obs": "pressure", "disturbance": one})
     spec.update(n_steps=12, record_vorticity=True, vorticity_times=[0.0, 0.15, 0.36])
     ctrl = Proportional(0.5, lift_index(10, 4))
     ref_rec, ref_ser = evaluate_sequential(ctrl, spec, [7, 8, 9], False, 2)
@@ -161,7 +162,9 @@ def test_batched_evaluation_equals_sequential_with_vorticity():
 def test_representative_no_control_through_the_vector_env_matches_the_table():
     """Acceptance 4 (fast tier): the Table's no-control column, as
     tests/envs/test_viscous_env.py checks it for ViscousEnv."""
-    spec = {"env": "viscous", "memory": 4, "disturbance": "representative", "backend": "torch"}
+    spec = resolve_spec(
+        {"env": "viscous", "memory": 4, "disturbance": "representative", "backend": "torch"}
+    )
     (rec,), _ = evaluate(NoControl(), spec, [0])
     print(f"vector env, representative, no control: {rec['return']:.2f} {rec['cl_l1']:.4f}")
     assert abs(rec["return"] - 58.8) < 1.0
@@ -176,7 +179,7 @@ def test_table_columns_through_the_vector_env_equal_viscous_env():
     gymnasium ViscousEnv to 1e−9 and within the Table's tolerances of
     tests/envs/test_viscous_env.py."""
     gains = [0.0, *sorted(TABLE_P)]
-    env = ViscousVectorEnv(len(gains), memory=4, disturbance="representative")
+    env = vector_env(len(gains), memory=4, disturbance="representative")
     obs, _ = env.reset(seed=0)
     k_p = np.array(gains)[:, None]
     ret, cl, power = np.zeros(len(gains)), np.zeros(len(gains)), np.zeros(len(gains))
@@ -196,11 +199,11 @@ def test_table_columns_through_the_vector_env_equal_viscous_env():
         assert abs(1e3 * power[i] - ref_cp) < 0.1 * ref_cp
         if gain < 1.0:
             assert abs(cl[i] - ref_cl) < 0.1 * ref_cl
-        spec = {"env": "viscous", "memory": 4, "disturbance": "representative"}
+        spec = resolve_spec({"env": "viscous", "memory": 4, "disturbance": "representative"})
         (seq,), _ = evaluate_sequential(Proportional(gain, lift_index(3, 4)), spec, [0])
         assert ret[i] == pytest.approx(seq["return"], rel=1e-9)
         assert cl[i] == pytest.approx(seq["cl_l1"], rel=1e-9)
-    spec = {"env": "viscous", "memory": 4, "disturbance": "extreme"}
+    spec = resolve_spec({"env": "viscous", "memory": 4, "disturbance": "extreme"})
     (ext,), _ = evaluate(NoControl(), {**spec, "backend": "torch"}, [0])
     (ref,), _ = evaluate_sequential(NoControl(), spec, [0])
     print(f"vector env, extreme, no control: {ext['return']:.2f} {ext['cl_l1']:.4f}")
@@ -213,7 +216,7 @@ def test_batched_evaluation_reports_progress_per_wave():
     """Long batched viscous evaluations log progress: one call per wave of ``batch``."""
     from sweep.evaluation.viscous import evaluate_viscous_batched
 
-    spec = {"env": "viscous", "memory": 1, "disturbance": "none", "n_steps": 2}
+    spec = resolve_spec({"env": "viscous", "memory": 1, "disturbance": "none", "n_steps": 2})
     calls = []
     rec, _ = evaluate_viscous_batched(
         NoControl(), spec, [0, 1, 2], batch=2, progress=lambda d, t: calls.append((d, t))

@@ -8,8 +8,7 @@ from scipy.integrate import quad_vec
 from scipy.linalg import expm
 
 from sweep.aero.wagner import JONES_A, JONES_B, JONES_C
-from sweep.cell.options import raw_option
-from sweep.cell.options import make_disturbance, make_env
+from sweep.cell.options import make_disturbance, make_env, raw_option
 
 PRESSURE = {**raw_option("obs", "pressure"), "scale": 0.01}
 

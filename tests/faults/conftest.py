@@ -25,3 +25,20 @@ def wagner_ref(tmp_path_factory):
 @pytest.fixture(scope="session")
 def viscous_ref(tmp_path_factory):
     return _reference(tmp_path_factory, harness.VISCOUS, "viscous_ref")
+
+
+@pytest.fixture(scope="session")
+def population_ref(tmp_path_factory):
+    """The uninterrupted P = 3 population (one ledger per member, by folder name)."""
+    runs = tmp_path_factory.mktemp("population_ref")
+    r = harness.launch(harness.POPULATION, runs, engine="population")
+    assert r.returncode == 0, r.stderr[-3000:]
+    return {d.name: harness.ledger(d) for d in harness.folders(runs)}
+
+
+@pytest.fixture(scope="session")
+def short_population_ref(tmp_path_factory):
+    runs = tmp_path_factory.mktemp("short_population_ref")
+    r = harness.launch(harness.SHORT, runs, engine="population")
+    assert r.returncode == 0, r.stderr[-3000:]
+    return harness.ledger(harness.folder(runs))

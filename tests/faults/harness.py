@@ -39,6 +39,18 @@ WAGNER = (
 #: The fast tier's shorter run (400 steps, evaluations every 100 steps).
 SHORT = (*WAGNER[:5], "scale.eval_every=100", "total_steps=400", "progress=off", "seed=3")
 VISCOUS = ("env=viscous", "disturbance=two_pulses", "obs=pressure", "scale=smoke", "seed=1")
+#: The engines every rule of the ledger is tested against (docs/architecture.md).
+ENGINES = ("sb3", "population")
+#: The population kill harness: three members (P = 3) of the Wagner smoke run.
+POPULATION = (*WAGNER[:-1], "seed=3,4,5")
+
+
+def engine_args(args, engine: str = "sb3") -> list[str]:
+    """The command line of ``args`` with ``engine``: the population engine is a launcher,
+    so its launches are multiruns (``-m``; a single seed is a population of one)."""
+    if engine == "sb3":
+        return list(args)
+    return ["-m", *args, "engine=population", "engine.threads=1"]
 
 
 def launch(args, runs: Path, fault: str | None = None, timeout: float = 900, **kw):
@@ -46,8 +58,9 @@ def launch(args, runs: Path, fault: str | None = None, timeout: float = 900, **k
     env.pop("SWEEP_FAULT", None)
     if fault:
         env["SWEEP_FAULT"] = fault
+    argv = engine_args(args, kw.get("engine", "sb3"))
     return subprocess.run(
-        [sys.executable, "-m", "sweep.launch", *args, f"runs_dir={runs}", *kw.get("more", ())],
+        [sys.executable, "-m", "sweep.launch", *argv, f"runs_dir={runs}", *kw.get("more", ())],
         cwd=ROOT,
         env=env,
         capture_output=True,
@@ -58,8 +71,12 @@ def launch(args, runs: Path, fault: str | None = None, timeout: float = 900, **k
 
 
 def folder(runs: Path) -> Path:
-    (d,) = [p for p in Path(runs).rglob("seed_*") if p.is_dir()]
+    (d,) = folders(runs)
     return d
+
+
+def folders(runs: Path) -> list[Path]:
+    return sorted(p for p in Path(runs).rglob("seed_*") if p.is_dir())
 
 
 def rows(path: Path) -> list[dict]:
@@ -111,21 +128,29 @@ def assert_same(got: dict, ref: dict) -> None:
 EXPECTED_RC = {"KILL": -signal.SIGKILL, "TERM": 128 + signal.SIGTERM, "INT": 128 + signal.SIGINT}
 
 
-def kill_case(args, runs: Path, fault: str) -> tuple[Path, str]:
+def kill_case(args, runs: Path, fault: str, engine: str = "sb3") -> tuple[Path, str]:
     """Launch with ``fault``, check the stop, relaunch; returns (folder, relaunch log)."""
+    ds, log = kill_members(args, runs, fault, engine)
+    (d,) = ds
+    return d, log
+
+
+def kill_members(args, runs: Path, fault: str, engine: str = "sb3") -> tuple[list[Path], str]:
+    """:func:`kill_case` for any number of run folders (a population's members)."""
     sig = fault.split(":")[2] if fault.count(":") == 2 else "KILL"
-    first = launch(args, runs, fault)
+    first = launch(args, runs, fault, engine=engine)
     assert first.returncode == EXPECTED_RC[sig], (fault, first.returncode, first.stderr[-2000:])
-    d = folder(runs)
+    ds = folders(runs)
     if sig != "KILL":
-        st = json.loads((d / "status.json").read_text())
-        assert st["state"] == "interrupted", st
+        states = [json.loads((d / "status.json").read_text())["state"] for d in ds]
+        assert "interrupted" in states and "running" not in states, states
         assert "Traceback" not in first.stderr, first.stderr[-2000:]
-    again = launch(args, runs)
+    again = launch(args, runs, engine=engine)
     assert again.returncode == 0, (fault, again.stderr[-3000:])
-    assert not list(d.rglob(".*.tmp")), list(d.rglob(".*.tmp"))
-    assert not list(d.glob("checkpoints/buffer_*")), "replay buffer kept after done"
-    return d, again.stdout + again.stderr
+    for d in folders(runs):
+        assert not list(d.rglob(".*.tmp")), list(d.rglob(".*.tmp"))
+        assert not list(d.glob("checkpoints/buffer_*")), "replay buffer kept after done"
+    return folders(runs), again.stdout + again.stderr
 
 
 def external_kill(args, runs: Path, delay: float) -> Path:

@@ -49,3 +49,51 @@ def test_wagner_smoke_killed_from_outside_at_a_random_time(tmp_path, wagner_ref)
 def test_viscous_smoke_killed_in_its_buffer_write_resumes_exactly(tmp_path, viscous_ref):
     d, _ = harness.kill_case(harness.VISCOUS, tmp_path, "write:8")
     harness.assert_same(harness.ledger(d), viscous_ref)
+
+
+# The population harness (P = 3, harness.POPULATION) writes 105 files in all: 9 at the
+# start (config.yaml, command.txt, status.json per member), then per member and checkpoint
+# model_<N>.zip and evaluations.csv at the evaluation, and at its next rollout start
+# train_episodes.csv, resume_<c>.zip, buffer_<c>.npz, state_<c>.pkl, the marker,
+# latest.json and status.json; 12 evaluations, 9 commits.
+POPULATION_KILLS = [
+    "write:5",  # a member's command.txt, before any training
+    *[f"write:{i}" for i in (12, 13, 14, 15, 16, 17)],  # the first checkpoint's files
+    "write:45",
+    "write:80",
+    "write:103",  # the last member's model.zip or status
+    "commit:2",
+    "commit:7",
+    "eval:2",
+    "eval:10",
+]
+POPULATION_TERMS = ["write:15:TERM", "eval:5:TERM", "commit:4:TERM"]
+
+
+def _assert_members_same(dirs, ref):
+    assert sorted(d.name for d in dirs) == sorted(ref)
+    for d in dirs:
+        harness.assert_same(harness.ledger(d), ref[d.name])
+
+
+@pytest.mark.parametrize("fault", ["write:8", "eval:3:TERM"])
+def test_fast_population_kills_resume_exactly(tmp_path, short_population_ref, fault):
+    d, _ = harness.kill_case(harness.SHORT, tmp_path, fault, engine="population")
+    harness.assert_same(harness.ledger(d), short_population_ref)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fault", POPULATION_KILLS + POPULATION_TERMS)
+def test_population_killed_anywhere_resumes_every_member_exactly(tmp_path, population_ref, fault):
+    assert len(POPULATION_KILLS) >= 10 and len(POPULATION_TERMS) >= 3
+    dirs, _ = harness.kill_members(harness.POPULATION, tmp_path, fault, engine="population")
+    _assert_members_same(dirs, population_ref)
+
+
+def test_population_checkpoint_sits_where_the_member_has_nothing_in_flight(population_ref):
+    """The harness's references themselves: every member stopped at 800 steps with four
+    evaluations, and its training rows are whole episodes (no step repeated)."""
+    for led in population_ref.values():
+        assert sorted({int(r["step"]) for r in led["evaluations"]}) == [200, 400, 600, 800]
+        steps = [int(r["step"]) for r in led["train"]]
+        assert steps == sorted(set(steps))

@@ -9,7 +9,7 @@ observations, rewards, terminal observation and bootstrap flags must agree exact
 import numpy as np
 import pytest
 
-from sweep.cell.options import make_env
+from sweep.cell.options import make_env, resolve_spec
 from sweep.engines.population.buffer import PopulationReplayBuffer
 from sweep.engines.population.collect import WagnerMembers
 from sweep.engines.population.schedule import MemberSchedule
@@ -26,7 +26,7 @@ SEEDS = [3, 4, 5]
 
 @pytest.fixture(scope="module")
 def rollouts():
-    envs = WagnerMembers(MEMBER_ENVS)
+    envs = WagnerMembers([resolve_spec(m) for m in MEMBER_ENVS])
     streams = [MemberStreams(s) for s in SEEDS]
     schedules = [MemberSchedule(10**6, 10**6, 10**6) for _ in SEEDS]  # all random actions
     out = []

@@ -10,30 +10,31 @@ import csv
 
 import numpy as np
 import pytest
-from hydra import compose, initialize_config_dir
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
 from omegaconf import OmegaConf
 
-from sweep.cell.config import cell_dir, register
-from sweep.launch import CONF_DIR
+from sweep.cell.compose import compose
+from sweep.cell.config import EngineConf, register
 from sweep.engines.population import trainer as trainer_mod
-from sweep.engines.population.engine import EngineConf, run_population
+from sweep.engines.population.engine import run_population
+from sweep.launch import CONF_DIR
 
 register()
-ENGINE = EngineConf(threads=1)
+ENGINE = EngineConf(name="population", threads=1, max_population=30)
 FAST = ("agent.policy_kwargs.net_arch=[32,32]", "agent.batch_size=32", "progress=off")
 
 
-def cfg(seed, *extra):
+def cell(root, seed, *extra):
     overrides = ["scale=smoke", "obs=pressure", "memory=2", f"seed={seed}", *FAST, *extra]
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        return OmegaConf.to_object(compose("config", overrides=overrides))
+        return compose(hydra_compose("config", overrides=overrides), runs_dir=root)
 
 
 def train(root, seeds):
-    cfgs = [cfg(s) for s in seeds]
-    dirs = [root / cell_dir(c) for c in cfgs]
-    statuses = run_population(cfgs, dirs, ENGINE)
-    return dirs, statuses
+    cells = [cell(root, s) for s in seeds]
+    statuses = run_population(cells, ENGINE)
+    return [c.folder for c in cells], statuses
 
 
 def rows(path):
@@ -83,13 +84,10 @@ def test_member_folders_keep_the_run_folder_contract(three_runs):
         assert model.num_timesteps == 800 and model._n_updates > 0
         # The zip's policy is the one the evaluation rows were computed with.
         from sweep.controllers import PolicyController
-        from sweep.engines.sb3.callbacks import Clock
-        from sweep.ledger.final import load_run_config
-        from sweep.engines.sb3.run import checkpoint_rows
-        from sweep.ledger.rundir import RunDir
+        from sweep.ledger.final import run_cell_of
+        from sweep.ledger.session import Clock, checkpoint_rows
 
-        c = load_run_config(RunDir(d))
-        again = checkpoint_rows(c, PolicyController(model), 800, Clock())
+        again = checkpoint_rows(run_cell_of(d), PolicyController(model), 800, Clock())
         got = [r for r in ev if r["step"] == "800"]
         assert [float(r["return"]) for r in again] == [float(r["return"]) for r in got]
 
@@ -107,8 +105,8 @@ def test_killed_population_resumes_and_finished_is_skipped(tmp_path, monkeypatch
     monkeypatch.setattr(trainer_mod.PopulationTrainer, "iterate", dying)
     with pytest.raises(KeyboardInterrupt):
         train(tmp_path, [3, 4])
-    cfgs = [cfg(s) for s in (3, 4)]
-    dirs = [tmp_path / cell_dir(c) for c in cfgs]
+    cells = [cell(tmp_path, s) for s in (3, 4)]
+    dirs = [c.folder for c in cells]
     for d in dirs:
         st = OmegaConf.load(d / "status.json")
         assert st["state"] == "interrupted"
@@ -124,6 +122,6 @@ def test_killed_population_resumes_and_finished_is_skipped(tmp_path, monkeypatch
         steps = [int(r["step"]) for r in tr]
         assert steps == sorted(steps) and len(set(steps)) == len(steps)
     before = [(d / "status.json").read_text() for d in dirs]
-    run_population(cfgs, dirs, ENGINE)
+    run_population(cells, ENGINE)
     assert [(d / "status.json").read_text() for d in dirs] == before  # skipped
     assert np.all([(d / "model.zip").exists() for d in dirs])

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from stable_baselines3.common.callbacks import BaseCallback
 
+from sweep.cell.options import resolve_spec
 from sweep.engines.population.buffer import PopulationReplayBuffer
 from sweep.engines.population.collect import WagnerMembers
 from sweep.engines.population.learner import PopulationTD3, TD3Settings
@@ -135,7 +136,7 @@ class LengthCore:
 
 def population_schedule():
     P = len(LENGTHS)
-    envs = WagnerMembers([{"env": "wagner", "obs": "no_wake", "memory": 1}] * P)
+    envs = WagnerMembers([resolve_spec({"env": "wagner", "obs": "no_wake", "memory": 1})] * P)
     envs.samplers = [LengthSampler(ls) for ls in LENGTHS]
     envs.groups = [(LengthCore(), np.arange(P))]
     learner = PopulationTD3(P, 3, 1, SETTINGS)

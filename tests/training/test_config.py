@@ -7,13 +7,15 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
+from sweep.cell.compose import cell_dir, resolve
+from sweep.cell.compose import compose as compose_cell
+from sweep.cell.config import SweepConfig, register
 from sweep.cell.options import BUILT_GROUPS as BUILT
 from sweep.cell.options import fits
-from sweep.cell.config import SweepConfig, cell_dir, env_spec, register, validate
 from sweep.config_errors import ConfigError
-from sweep.envs import ENVS
-from sweep.launch import CONF_DIR, resolve_config
 from sweep.engines.sb3.agents import td3_kwargs
+from sweep.envs import ENVS
+from sweep.launch import CONF_DIR
 
 register()
 GROUPS = (
@@ -36,7 +38,7 @@ def options(group):
 def load(*overrides) -> SweepConfig:
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=list(overrides))
-    return resolve_config(cfg)
+    return resolve(cfg)
 
 
 def test_every_group_has_options():
@@ -73,12 +75,10 @@ def episode(env, seed=3, steps=4):
 def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, tmp_path):
     """Compose the option with an env it fits, build what it names, write the run's
     config.yaml and rebuild the env from config.yaml alone: the same episode."""
-    from sweep.cell.config import env_spec
     from sweep.cell.options import make_env
-    from sweep.engines.sb3.agents import baseline_controller
     from sweep.ledger.final import load_run_config
-    from sweep.engines.sb3.run import write_config
-    from sweep.ledger.rundir import RunDir
+    from sweep.ledger.rundir import RunDir, atomic_write_text
+    from sweep.ledger.session import config_text
 
     over = [f"{group}={opt}"] if group != "env" else []
     if (group, opt) == ("disturbance", "custom"):
@@ -87,13 +87,13 @@ def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, t
         )
     cfg = load(*([f"env={env}"] if group != "experiment" else []), *over, "scale=smoke")
     env = cfg.env.name  # an experiment chooses its env
-    validate(cfg)
+    cell = compose_cell(cfg)
     assert cell_dir(cfg).count("/") == 2
     if cfg.agent.trained:
         assert td3_kwargs(cfg)["learning_starts"] == cfg.scale.learning_starts
     else:
-        baseline_controller(cfg).reset(1)
-    write_config(RunDir(tmp_path), cfg, "test")
+        cell.controller().reset(1)
+    atomic_write_text(RunDir(tmp_path).config, config_text(cell))
     text = (tmp_path / "config.yaml").read_text()
     assert "${" not in text  # resolved: every value is written out
     stored = load_run_config(RunDir(tmp_path))
@@ -103,8 +103,8 @@ def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, t
     assert stored.obs.node == cfg.obs.node
     if env == "viscous" and group not in ("disturbance", "obs", "env"):
         return  # the viscous env's rebuild is covered by its own options (seconds each)
-    spec = env_spec(cfg, n_steps=4) if env == "viscous" else env_spec(cfg)
-    again = env_spec(stored, n_steps=4) if env == "viscous" else env_spec(stored)
+    extra = {"n_steps": 4} if env == "viscous" else {}
+    spec, again = cell.spec(**extra), compose_cell(stored).spec(**extra)
     np.testing.assert_array_equal(episode(make_env(**spec)), episode(make_env(**again)))
 
 
@@ -126,11 +126,9 @@ def test_config_yaml_records_every_constant_of_both_pomdps():
 
 def test_sensors_on_the_command_line():
     cfg = load("obs=pressure", "obs.sensors=[-0.25,0,0.25,0.4]")
-    validate(cfg)
-    from sweep.cell.config import env_spec
     from sweep.cell.options import make_env
 
-    env = make_env(**env_spec(cfg))
+    env = make_env(**compose_cell(cfg).spec())
     assert env.obs_names == ("alpha", "alpha_dot", "lift", "dp@-0.25", "dp@0", "dp@0.25", "dp@0.4")
     assert env.observation_space.shape == (7,)
     v = load("env=viscous", "obs=pressure")
@@ -170,7 +168,7 @@ def test_td3_kwargs_equal_the_paper(fidelity, target_noise):
 
     from sweep.cell.options import make_env
 
-    model = TD3(env=make_env(**env_spec(cfg)), **kw)  # SB3 accepts them all
+    model = TD3(env=make_env(**compose_cell(cfg).spec()), **kw)  # SB3 accepts them all
     assert model.train_freq.frequency == 1 and model.train_freq.unit.value == "episode"
     assert model.gradient_steps == -1 and model.target_policy_noise == target_noise
     assert [m.out_features for m in model.actor.mu if hasattr(m, "out_features")] == [400, 300, 1]
@@ -193,11 +191,11 @@ def test_budgets_and_env_defaults():
 
 def test_cross_group_mismatches_are_rejected_with_the_allowed_options():
     with pytest.raises(ConfigError, match=r"two_pulses is not available for env=wagner.*smooth"):
-        validate(load("env=wagner", "disturbance=two_pulses"))
+        compose_cell(load("env=wagner", "disturbance=two_pulses"))
     with pytest.raises(ConfigError, match=r"full_wake is not available .*: no_wake, pressure$"):
-        validate(load("env=viscous", "obs=full_wake"))
+        compose_cell(load("env=viscous", "obs=full_wake"))
     with pytest.raises(ConfigError, match=r"agent=lqg is not available for env=viscous.*p025"):
-        validate(load("env=viscous", "agent=lqg"))
+        compose_cell(load("env=viscous", "agent=lqg"))
 
 
 def test_slurm_launcher_config():

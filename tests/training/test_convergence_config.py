@@ -7,7 +7,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from sweep.cell.config import SweepConfig, register, validate
+from sweep.cell.compose import validate
+from sweep.cell.config import SweepConfig, register
 from sweep.envs.viscous import ViscousEnvParams
 from sweep.flow.integrating_factor import heat_taps
 from sweep.launch import CONF_DIR

@@ -127,17 +127,13 @@ class PopulationLauncher(Launcher):
             jobs.append((idx, list(overrides), sweep_config, cell, out))
         return jobs
 
-    def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
+    def _tasks(self, jobs, command):
+        """(function, arguments, jobs) per population chunk and per single run."""
         import dataclasses  # noqa: PLC0415
 
+        from sweep.config_errors import ConfigError  # noqa: PLC0415
         from sweep.engines.population.engine import compatibility_key, population_refusal
-        from sweep.ledger.signals import Interrupted
 
-        setup_globals()
-        configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
-        Path(str(self.config.hydra.sweep.dir)).mkdir(parents=True, exist_ok=True)
-        jobs = self._jobs(job_overrides, initial_job_idx)
-        command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
         groups: dict[tuple, list] = {}
         singles = []
         for job in jobs:
@@ -147,8 +143,6 @@ class PopulationLauncher(Launcher):
                 continue
             why = population_refusal(cell)
             if why is not None:
-                from sweep.config_errors import ConfigError  # noqa: PLC0415
-
                 raise ConfigError(why)
             groups.setdefault(compatibility_key(cell), []).append(job)
         engine = jobs[0][3].config.engine if jobs else None
@@ -164,10 +158,20 @@ class PopulationLauncher(Launcher):
             size,
             len(singles),
         )
-        results: dict[int, object] = {}
-        tasks = [(_train_group, ([j[3] for j in c], engine, command), c) for c in chunks] + [
+        return [(_train_group, ([j[3] for j in c], engine, command), c) for c in chunks] + [
             (_single, (j[3], command), [j]) for j in singles
         ]
+
+    def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
+        from sweep.ledger.signals import Interrupted
+
+        setup_globals()
+        configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
+        Path(str(self.config.hydra.sweep.dir)).mkdir(parents=True, exist_ok=True)
+        jobs = self._jobs(job_overrides, initial_job_idx)
+        command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+        results: dict[int, object] = {}
+        tasks = self._tasks(jobs, command)
         if self.submitit is not None:
             executor = self._executor()
             with executor.batch():

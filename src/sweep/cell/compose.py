@@ -165,11 +165,13 @@ def resolve(cfg: Any) -> SweepConfig:
     in its context (its fidelity, forcing …) and the scale's cap on final episodes."""
     from omegaconf import OmegaConf  # noqa: PLC0415
 
+    root: Any
     if isinstance(cfg, SweepConfig):
         obj, root = cfg, cfg.to_dict()
     else:
-        obj, root = OmegaConf.to_object(cfg), cfg
-        assert isinstance(obj, SweepConfig)
+        typed = OmegaConf.to_object(cfg)
+        assert isinstance(typed, SweepConfig)
+        obj, root = typed, cfg
         cap = obj.scale.final_episodes
         if cap > 0:  # smoke scale: seconds per final evaluation
             for fe in obj.final_evals:

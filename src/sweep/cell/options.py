@@ -137,10 +137,15 @@ def build_parts(
 ) -> tuple[Any, Any]:
     """:func:`sweep.envs.build_parts` with option names allowed (None: the env's default
     disturbance, and no wake information)."""
-    from sweep.envs import DEFAULT_DISTURBANCE, ENVS  # noqa: PLC0415
+    from sweep.envs import (  # noqa: PLC0415
+        DEFAULT_DISTURBANCE,
+        ENVS,
+        part_context,  # noqa: PLC0415
+    )
     from sweep.envs import build_parts as build_objects  # noqa: PLC0415
 
     check_choice("env", env, ENVS)
+    part_context(env, fidelity, **kwargs)  # the env's own constants first (their errors)
     if disturbance is None:
         disturbance = DEFAULT_DISTURBANCE[env]
     if obs is None:
@@ -153,6 +158,20 @@ def build_parts(
         if isinstance(node, Mapping):
             check_fits(group, node, env)
     return build_objects(env, nodes[0], nodes[1], fidelity, forcing, **kwargs)
+
+
+def resolve_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
+    """An env spec (``sweep.evaluation.rollouts``) whose disturbance and observation set
+    may be option names, with both built: what the evaluation layer takes."""
+    out = dict(spec)
+    env, fidelity = out.get("env", "wagner"), out.get("fidelity", "paper")
+    kw = {k: v for k, v in out.items() if k not in ("env", "memory", "disturbance", "obs")}
+    kw.pop("fidelity", None)
+    forcing = kw.pop("forcing", None)
+    dist, obs = build_parts(env, out.get("disturbance"), out.get("obs"), fidelity, forcing, **kw)
+    out.update(disturbance=dist, obs=obs)
+    out.pop("forcing", None)
+    return out
 
 
 def make_env(

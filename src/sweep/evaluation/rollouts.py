@@ -27,14 +27,9 @@ from sweep.envs import build_parts, make_env
 from sweep.envs.memory import push
 from sweep.envs.pomdp import check_action
 from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP
+from sweep.evaluation.records import _record, split_spec
 
-RECORD_KEYS = ("seed", "return", "length", "cl_l1", "alpha_ddot_l1", "mean_abs_cl", "terminated")
 SERIES_KEYS = ("t", "h_ddot", "alpha_ddot", "alpha", "alpha_dot", "c_L")
-
-
-def split_spec(spec: dict[str, Any]) -> tuple[str, int, dict[str, Any]]:
-    kw = dict(spec)
-    return kw.pop("env", "wagner"), int(kw.pop("memory", 1)), kw
 
 
 def spec_lift_index(spec: dict[str, Any]) -> int:
@@ -106,21 +101,6 @@ def evaluate_sequential(controller, spec, seeds, terminate_on_lift=False, series
         if progress is not None:
             progress(i + 1, len(seeds))
     return records, all_series
-
-
-def _record(seed, ret, length, terminated, cols, tau) -> dict[str, Any]:
-    rec = {
-        "seed": seed,
-        "return": float(ret),
-        "length": int(length),
-        "cl_l1": float(tau * np.abs(cols["c_L"]).sum()),
-        "alpha_ddot_l1": float(tau * np.abs(cols["alpha_ddot"]).sum()),
-        "mean_abs_cl": float(np.abs(cols["c_L"]).mean()),
-        "terminated": bool(terminated),
-    }
-    if "power" in cols:
-        rec["power_mean"] = float(np.mean(cols["power"]))
-    return rec
 
 
 def evaluate_batched(controller, spec, seeds, terminate_on_lift=False, series=0):

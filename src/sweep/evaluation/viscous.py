@@ -23,7 +23,7 @@ from sweep.envs import build_parts
 from sweep.envs.memory import push
 from sweep.envs.viscous import ViscousEnvParams
 from sweep.envs.viscous_vector import ViscousBatch
-from sweep.evaluation.rollouts import _record, split_spec
+from sweep.evaluation.records import _record, split_spec
 
 #: members per wave by device (bench/README.md: per-flow cost falls up to B = 32 on the CPU)
 DEFAULT_BATCH = {"cpu": 32, "cuda": 256}

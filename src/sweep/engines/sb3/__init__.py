@@ -1,1 +1,2 @@
-
+"""The SB3 engine: TD3 built from ``conf/agent/td3.yaml``, trained by SB3's own ``learn``
+with callbacks that hand its checkpoints to the run session."""
