@@ -92,8 +92,8 @@ def reference_steps_per_s(steps: int) -> float:
 
 def eval_seconds(controller_name: str) -> float:
     """Wall time of 1000 batched episodes (full wake, memory 2) for LQG or an MLP policy."""
-    from sweep.controllers import PolicyController
     from sweep.cell.options import make_controller
+    from sweep.controllers import PolicyController
     from sweep.evaluation.rollouts import evaluate, spec_lift_index
 
     spec = dict(env="wagner", disturbance="smooth", obs="full_wake", memory=2)

@@ -20,6 +20,9 @@ from tests.conftest import ROOT
 from tests.faults import harness
 
 ENGINES = harness.ENGINES
+#: The SB3 engine's own copies of these checks already run in the fast tier
+#: (test_identity, test_corruption): its parametrisation here runs in the slow tier.
+POPULATION_FAST = [pytest.param("sb3", marks=pytest.mark.slow), "population"]
 # 3000 steps, a checkpoint every 100: A still trains when B has started (smoke nets are fast)
 LONG = tuple("total_steps=3000" if a.startswith("total_steps=") else a for a in harness.SHORT)
 TINY = (*harness.SHORT[:5], "scale.eval_every=100", "progress=off", "seed=2")
@@ -86,7 +89,7 @@ def test_sigterm_leaves_interrupted_and_a_relaunch_resumes_exactly(tmp_path, eng
     harness.assert_same(harness.ledger(d), ref)
 
 
-@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("engine", POPULATION_FAST)
 def test_identity_refusal_and_total_steps_extension(tmp_path, engine):
     more = ["total_steps=200", "keep_replay_buffer=true"]
     assert harness.launch(TINY, tmp_path / "x", engine=engine, more=more).returncode == 0
@@ -105,7 +108,7 @@ def test_identity_refusal_and_total_steps_extension(tmp_path, engine):
     harness.assert_same(harness.ledger(d), harness.ledger(harness.folder(tmp_path / "ref")))
 
 
-@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("engine", POPULATION_FAST)
 def test_damaged_latest_buffer_falls_back_to_the_previous_checkpoint(tmp_path, engine, request):
     ref = _ref(request, engine)
     r = harness.launch(harness.SHORT, tmp_path, "commit:2", engine=engine)

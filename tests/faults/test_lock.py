@@ -92,6 +92,7 @@ def _rows(path):
 LONG = tuple("total_steps=3000" if a.startswith("total_steps=") else a for a in harness.SHORT)
 
 
+@pytest.mark.slow  # test_engines runs the same refusal for both engines in the fast tier
 def test_two_launches_one_trains_the_other_exits_naming_the_holder(tmp_path):
     """Launch A; B exits non-zero within seconds naming A; SIGKILL A; C resumes and ends."""
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}

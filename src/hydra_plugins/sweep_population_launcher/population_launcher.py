@@ -63,6 +63,21 @@ ConfigStore.instance().store(
 )
 
 
+def _log_like_a_job() -> None:
+    """The jobs run in this process: their ``sweep.*`` lines look as a job's do
+    (``[time][logger][LEVEL] - message``), warnings included."""
+    sweep_log = logging.getLogger("sweep")
+    if not any(getattr(h, "_sweep_job", False) for h in sweep_log.handlers):
+        handler = logging.StreamHandler()
+        handler.setFormatter(
+            logging.Formatter("[%(asctime)s][%(name)s][%(levelname)s] - %(message)s")
+        )
+        handler._sweep_job = True  # type: ignore[attr-defined]
+        sweep_log.addHandler(handler)
+        sweep_log.setLevel(logging.INFO)
+        sweep_log.propagate = False
+
+
 def _train_group(cells, engine, command) -> list[dict]:
     from sweep.engines.population.engine import run_population
     from sweep.ledger.signals import stop_on_signals
@@ -167,6 +182,7 @@ class PopulationLauncher(Launcher):
 
         setup_globals()
         configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
+        _log_like_a_job()
         Path(str(self.config.hydra.sweep.dir)).mkdir(parents=True, exist_ok=True)
         jobs = self._jobs(job_overrides, initial_job_idx)
         command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
