@@ -168,18 +168,26 @@ def run_population(
     info = {**dataclasses.asdict(eng), "device": device, "members": len(cells)}
     with ExitStack() as stack:
         sessions = [stack.enter_context(RunSession(c, command, engine=info)) for c in cells]
-        todo = []
-        for s in sessions:
+        todo = set()
+        for i, s in enumerate(sessions):
             if s.complete():
                 continue
             s.prepare()
             if s.trained():
                 _finals(s)
             else:
-                todo.append(s)
+                todo.add(i)
+        # The populations are the launch's cells in order, at most max_population each,
+        # finished members included: a member's batched arithmetic depends on the
+        # population's shape, so a relaunch rebuilds the very populations of the first
+        # launch, with the finished members as idle slots, and every member resumes bit
+        # for bit.
         size = max(1, eng.max_population)
-        for i in range(0, len(todo), size):  # at most max_population members at a time
-            _train(todo[i : i + size], device, eng)
+        for i in range(0, len(sessions), size):
+            chunk = list(range(i, min(i + size, len(sessions))))
+            active = [j - i for j in chunk if j in todo]
+            if active:
+                _train([sessions[j] for j in chunk], active, device, eng)
         return [s.run.status() for s in sessions]
 
 
@@ -215,7 +223,11 @@ def _replay_state(data: bytes) -> dict[str, np.ndarray] | None:
     raise ValueError(f"not a population replay buffer (format {fmt!r})")
 
 
-def _train(sessions: list[RunSession], device: str, eng: EngineConf) -> None:  # noqa: C901 (one lockstep loop)
+def _train(  # noqa: C901 (one lockstep loop)
+    sessions: list[RunSession], active: list[int], device: str, eng: EngineConf
+) -> None:
+    """Train the ``active`` members of the population ``sessions`` (the others are idle
+    slots: finished members of the same population, never collected, never updated)."""
     cells = [s.cell for s in sessions]
     P = len(cells)
     s0 = td3_settings(cells[0])
@@ -233,6 +245,12 @@ def _train(sessions: list[RunSession], device: str, eng: EngineConf) -> None:  #
             int(cell.agent.params["learning_starts"]),
             cell.budget.eval_every,
         )
+        if p not in active:  # an idle slot: the shape of the population, nothing else
+            load_member(learner, p, template.policy.state_dict())
+            sch.done, sch.num_timesteps = True, sch.total
+            streams.append(MemberStreams(cell.seed))
+            schedules.append(sch)
+            continue
         resume = session.resume()
         if resume is None:
             load_member(learner, p, sb3_model(cell).policy.state_dict())
@@ -310,13 +328,13 @@ def _train(sessions: list[RunSession], device: str, eng: EngineConf) -> None:  #
             progress.update([sch.num_timesteps for sch in schedules])
     except BaseException as exc:
         for p, session in enumerate(sessions):
-            if not schedules[p].done:
+            if p in active and not schedules[p].done:
                 session.stopped(exc)
         raise
     finally:
         progress.close()
-    for session in sessions:
-        _finals(session)
+    for p in active:
+        _finals(sessions[p])
     log.info("population of %d done: %s", P, np.round(trainer.timing.update_s, 1))
 
 
