@@ -20,9 +20,10 @@ from tests.conftest import ROOT
 from tests.faults import harness
 
 ENGINES = harness.ENGINES
-#: The SB3 engine's own copies of these checks already run in the fast tier
-#: (test_identity, test_corruption): its parametrisation here runs in the slow tier.
-POPULATION_FAST = [pytest.param("sb3", marks=pytest.mark.slow), "population"]
+#: The fast tier (make test) runs one copy of each rule per engine; these run in the slow
+#: tier (make test-full) because a fast test already holds the same rule: SB3's in
+#: test_identity and test_corruption, SIGTERM in both engines' fast kill tests.
+SLOW = pytest.mark.slow
 # 3000 steps, a checkpoint every 100: A still trains when B has started (smoke nets are fast)
 LONG = tuple("total_steps=3000" if a.startswith("total_steps=") else a for a in harness.SHORT)
 TINY = (*harness.SHORT[:5], "scale.eval_every=100", "progress=off", "seed=2")
@@ -71,6 +72,7 @@ def test_second_launch_exits_naming_the_holder_and_no_row_is_duplicated(tmp_path
     assert json.loads((d / "status.json").read_text())["state"] == "done"
 
 
+@SLOW
 @pytest.mark.parametrize("engine", ENGINES)
 def test_sigterm_leaves_interrupted_and_a_relaunch_resumes_exactly(tmp_path, engine, request):
     ref = _ref(request, engine)
@@ -89,7 +91,8 @@ def test_sigterm_leaves_interrupted_and_a_relaunch_resumes_exactly(tmp_path, eng
     harness.assert_same(harness.ledger(d), ref)
 
 
-@pytest.mark.parametrize("engine", POPULATION_FAST)
+@SLOW
+@pytest.mark.parametrize("engine", ENGINES)
 def test_identity_refusal_and_total_steps_extension(tmp_path, engine):
     more = ["total_steps=200", "keep_replay_buffer=true"]
     assert harness.launch(TINY, tmp_path / "x", engine=engine, more=more).returncode == 0
@@ -108,7 +111,8 @@ def test_identity_refusal_and_total_steps_extension(tmp_path, engine):
     harness.assert_same(harness.ledger(d), harness.ledger(harness.folder(tmp_path / "ref")))
 
 
-@pytest.mark.parametrize("engine", POPULATION_FAST)
+@SLOW
+@pytest.mark.parametrize("engine", ENGINES)
 def test_damaged_latest_buffer_falls_back_to_the_previous_checkpoint(tmp_path, engine, request):
     ref = _ref(request, engine)
     r = harness.launch(harness.SHORT, tmp_path, "commit:2", engine=engine)

@@ -24,8 +24,8 @@ KILLS = FIRST_CHECKPOINT + FINAL + AFTER_MARKER + IN_EVALUATION + RANDOM_STEPS
 TERMS = ["write:8:TERM", "eval:2:TERM", "commit:1:TERM", "write:34:TERM", "step:517:TERM"]
 
 
-@pytest.mark.parametrize("fault", ["write:8", "eval:3:TERM"])
-# the buffer half-written; SIGTERM during an evaluation (the slow tier has the rest)
+@pytest.mark.parametrize("fault", ["eval:3:TERM", pytest.param("write:8", marks=pytest.mark.slow)])
+# SIGTERM during an evaluation; the buffer half-written and the rest in the slow tier
 def test_fast_kills_resume_exactly(tmp_path, short_ref, fault):
     d, _ = harness.kill_case(harness.SHORT, tmp_path, fault)
     harness.assert_same(harness.ledger(d), short_ref)
@@ -76,7 +76,9 @@ def _assert_members_same(dirs, ref):
         harness.assert_same(harness.ledger(d), ref[d.name])
 
 
-@pytest.mark.parametrize("fault", ["write:8", "eval:3:TERM"])
+@pytest.mark.parametrize(
+    "fault", ["eval:3:TERM", pytest.param("write:8", marks=pytest.mark.slow)]
+)  # SIGTERM during an evaluation (the slow tier has the buffer write and the rest)
 def test_fast_population_kills_resume_exactly(tmp_path, short_population_ref, fault):
     d, _ = harness.kill_case(harness.SHORT, tmp_path, fault, engine="population")
     harness.assert_same(harness.ledger(d), short_population_ref)
@@ -90,6 +92,7 @@ def test_population_killed_anywhere_resumes_every_member_exactly(tmp_path, popul
     _assert_members_same(dirs, population_ref)
 
 
+@pytest.mark.slow  # it needs the P = 3 reference of the slow kill harness
 def test_population_checkpoint_sits_where_the_member_has_nothing_in_flight(population_ref):
     """The harness's references themselves: every member stopped at 800 steps with four
     evaluations, and its training rows are whole episodes (no step repeated)."""

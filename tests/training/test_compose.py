@@ -37,7 +37,10 @@ def builds(monkeypatch):
 
 @pytest.mark.parametrize(
     "agent, extra",
-    [("lqg", []), ("td3", ["total_steps=200", "scale.eval_every=100"])],
+    [
+        ("lqg", []),
+        pytest.param("td3", ["total_steps=200", "scale.eval_every=100"], marks=pytest.mark.slow),
+    ],
 )
 def test_a_launch_builds_each_disturbance_and_the_obs_set_once_in_compose(
     tmp_path, builds, agent, extra

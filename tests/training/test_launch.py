@@ -152,6 +152,7 @@ def test_same_seed_twice_gives_identical_evaluations(tmp_path):
     assert len({r["return"] for r in out[0]}) > 1
 
 
+@pytest.mark.slow  # tests/faults holds the same rule (kills at every write) in the fast tier
 def test_interrupted_run_resumes_without_lost_or_duplicated_rows(tmp_path):
     common = (*SMOKE, "total_steps=1200", "seed=1")
     ref = launch(*common, f"runs_dir={tmp_path / 'ref'}")

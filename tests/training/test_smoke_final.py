@@ -4,6 +4,7 @@
 import csv
 import json
 
+import pytest
 import yaml
 
 from sweep.cell.options import CONF_DIR
@@ -12,6 +13,7 @@ from tests.conftest import launch
 CELL = "viscous__two_pulses__no_wake__m4__none"
 
 
+@pytest.mark.slow  # ≈ 2 min on a 2-core host
 def test_viscous_baselines_smoke_final_evaluations_are_capped(runs):
     cap = yaml.safe_load((CONF_DIR / "env" / "viscous.yaml").read_text())["budget"]["smoke"][
         "final_episodes"

@@ -5,6 +5,7 @@ import csv
 import json
 
 import numpy as np
+import pytest
 
 from sweep.envs.viscous import DEFAULT_VORTICITY_TIMES
 from tests.conftest import launch
@@ -32,6 +33,7 @@ def check_smoke_run(d):
     assert "memory: 4" in (d / "config.yaml").read_text()
 
 
+@pytest.mark.slow  # ≈ 3 min on a 2-core host; test_p_control_baseline keeps a viscous launch fast
 def test_smoke_sweep_two_seeds_then_final_evaluation_with_vorticity(runs):
     """Acceptance: ``python -m sweep.launch env=viscous disturbance=two_pulses obs=pressure
     scale=smoke -m seed=0-1`` end to end (≈ 35 s on two quiet cores, 90 s loaded), then
