@@ -1,0 +1,198 @@
+"""Two sweeps of one cell, compared on their final evaluations.
+
+``python -m analysis compare A B [--label L] [--name-a NAME] [--name-b NAME] [--format md]``
+
+``A`` and ``B`` are runs folders (searched like ``--runs``), or one folder given twice with
+``--name-a``/``--name-b`` picking the launches (``name=`` of each). For every final
+evaluation label that both hold (``final/<label>/episodes.csv``, e.g. ``smooth``), it prints
+
+- each seed's median return in A and in B, side by side (and B − A where both have the seed);
+- the Mann–Whitney U test of the two sets of per-seed medians (two-sided: the policies of
+  one seed are one sample, so the test counts seeds, not episodes);
+- a percentile bootstrap confidence interval of the difference of the means of the per-seed
+  medians (B − A, seeds resampled with replacement within each sweep);
+- the Wilcoxon signed-rank test of the paired differences when the two sweeps have the same
+  seeds (both engines of this project draw the same episodes and start from the same seed);
+- a verdict: "no difference detected" when p ≥ ``alpha`` and the CI holds 0, else which is
+  higher.
+
+Only finished runs (``status.json`` says ``done``) are compared; the others are listed.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from .load import Run, find_runs, load_episodes
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One label's comparison of the per-seed medians of sweeps A and B."""
+
+    label: str
+    seeds: pd.DataFrame  # index seed; columns a, b, diff (b - a; NaN where a seed is missing)
+    a_pooled_median: float
+    b_pooled_median: float
+    a_episodes: int
+    b_episodes: int
+    mean_diff: float  # mean of B's per-seed medians - mean of A's
+    ci: tuple[float, float]
+    ci_level: float
+    mannwhitney_p: float
+    wilcoxon_p: float | None  # paired, when both sweeps hold the same seeds
+    alpha: float
+
+    @property
+    def verdict(self) -> str:
+        """ "no difference detected" or which sweep is higher, with the evidence."""
+        lo, hi = self.ci
+        if self.mannwhitney_p >= self.alpha and lo <= 0.0 <= hi:
+            return "no difference detected"
+        higher = "B" if self.mean_diff > 0 else "A"
+        return f"{higher} higher"
+
+
+def per_seed_medians(episodes: pd.DataFrame, label: str) -> pd.Series:
+    """Median return of each seed's final episodes of ``label`` (index: seed)."""
+    sel = episodes[episodes["label"] == label]
+    return sel.groupby("seed")["return"].median().sort_index()
+
+
+def bootstrap_diff_ci(
+    a: np.ndarray, b: np.ndarray, level: float = 0.95, n: int = 10_000, seed: int = 0
+) -> tuple[float, float]:
+    """Percentile bootstrap CI of ``mean(b) - mean(a)``, each sample resampled on its own."""
+    rng = np.random.default_rng(seed)
+    ia = rng.integers(0, len(a), size=(n, len(a)))
+    ib = rng.integers(0, len(b), size=(n, len(b)))
+    diffs = b[ib].mean(axis=1) - a[ia].mean(axis=1)
+    q = (1.0 - level) / 2.0
+    return float(np.quantile(diffs, q)), float(np.quantile(diffs, 1.0 - q))
+
+
+def compare_episodes(
+    a: pd.DataFrame,
+    b: pd.DataFrame,
+    label: str,
+    alpha: float = 0.05,
+    level: float = 0.95,
+    n_boot: int = 10_000,
+) -> Comparison:
+    """Compare the final episodes ``label`` of two sweeps (frames of :func:`load_episodes`)."""
+    ma, mb = per_seed_medians(a, label), per_seed_medians(b, label)
+    if len(ma) < 2 or len(mb) < 2:
+        raise ValueError(
+            f"label {label!r}: need at least 2 seeds on each side (A has {len(ma)}, B {len(mb)})"
+        )
+    seeds = pd.DataFrame({"a": ma, "b": mb})
+    seeds["diff"] = seeds["b"] - seeds["a"]
+    va, vb = ma.to_numpy(float), mb.to_numpy(float)
+    mw = stats.mannwhitneyu(va, vb, alternative="two-sided")
+    paired = seeds.dropna()
+    wilcoxon_p = None
+    if len(paired) == len(seeds) and len(paired) >= 2:
+        d = paired["diff"].to_numpy(float)
+        wilcoxon_p = 1.0 if np.all(d == 0.0) else float(stats.wilcoxon(d).pvalue)
+    sel_a, sel_b = a[a["label"] == label], b[b["label"] == label]
+    return Comparison(
+        label=label,
+        seeds=seeds,
+        a_pooled_median=float(sel_a["return"].median()),
+        b_pooled_median=float(sel_b["return"].median()),
+        a_episodes=len(sel_a),
+        b_episodes=len(sel_b),
+        mean_diff=float(vb.mean() - va.mean()),
+        ci=bootstrap_diff_ci(va, vb, level=level, n=n_boot),
+        ci_level=level,
+        mannwhitney_p=float(mw.pvalue),
+        wilcoxon_p=wilcoxon_p,
+        alpha=alpha,
+    )
+
+
+def _runs(folder: Path, name: str | None) -> tuple[list[Run], list[Run]]:
+    runs = find_runs(folder)
+    if name is not None:
+        present = sorted({str(r.cell.get("name")) for r in runs})
+        runs = [r for r in runs if str(r.cell.get("name")) == name]
+        if not runs:
+            raise SystemExit(f"{folder}: no runs launched with name={name} (there: {present})")
+    agents = [r for r in runs if r.cell.get("total_steps")]  # trained cells, not baselines
+    return [r for r in agents if r.complete], [r for r in agents if not r.complete]
+
+
+def _fmt(x: float | None, digits: int = 1) -> str:
+    return "—" if x is None or not np.isfinite(x) else f"{x:.{digits}f}"
+
+
+def render(c: Comparison, name_a: str, name_b: str, md: bool = True) -> str:
+    """The comparison as a Markdown (or plain) table plus the test lines."""
+    lines = [f"### {c.label}: {name_a} (A) against {name_b} (B)", ""]
+    lines += ["| seed | A median | B median | B − A |", "|---|---|---|---|"]
+    for seed, row in c.seeds.iterrows():
+        lines.append(f"| {seed} | {_fmt(row['a'])} | {_fmt(row['b'])} | {_fmt(row['diff'], 2)} |")
+    lines.append(
+        f"| all | {_fmt(c.a_pooled_median)} ({c.a_episodes} episodes) | "
+        f"{_fmt(c.b_pooled_median)} ({c.b_episodes} episodes) | |"
+    )
+    lo, hi = c.ci
+    lines += [
+        "",
+        f"- mean of the per-seed medians: B − A = {c.mean_diff:.2f}, "
+        f"{c.ci_level:.0%} bootstrap CI [{lo:.2f}, {hi:.2f}]",
+        f"- Mann–Whitney U (per-seed medians, two-sided): p = {c.mannwhitney_p:.3g}",
+    ]
+    if c.wilcoxon_p is not None:
+        lines.append(f"- Wilcoxon signed-rank (paired by seed): p = {c.wilcoxon_p:.3g}")
+    lines.append(f"- verdict (α = {c.alpha}): **{c.verdict}**")
+    text = "\n".join(lines)
+    return text if md else text.replace("**", "").replace("|", " ")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m analysis compare", description=__doc__)
+    parser.add_argument("a", type=Path, help="runs folder of sweep A")
+    parser.add_argument("b", type=Path, help="runs folder of sweep B (may equal A)")
+    parser.add_argument("--name-a", default=None, help="only A's runs launched with this name=")
+    parser.add_argument("--name-b", default=None, help="only B's runs launched with this name=")
+    parser.add_argument("--label", action="append", help="final evaluation label(s); default all")
+    parser.add_argument("--alpha", type=float, default=0.05)
+    parser.add_argument("--format", choices=("md", "text"), default="md")
+    args = parser.parse_args(argv)
+    for folder in (args.a, args.b):
+        if not folder.is_dir():
+            raise SystemExit(f"{folder}: not a folder")
+    done_a, open_a = _runs(args.a, args.name_a)
+    done_b, open_b = _runs(args.b, args.name_b)
+    for side, runs in (("A", open_a), ("B", open_b)):
+        for r in runs:
+            print(f"not finished, left out ({side}): {r.describe()}")
+    ea, eb = load_episodes(done_a), load_episodes(done_b)
+    labels = args.label or sorted(set(ea["label"]) & set(eb["label"]))
+    if not labels:
+        raise SystemExit("no final evaluation label is held by both sweeps' finished runs")
+    name_a = args.name_a or str(args.a)
+    name_b = args.name_b or str(args.b)
+    for label in labels:
+        for side, frame in (("A", ea), ("B", eb)):
+            if label not in set(frame["label"]):
+                raise SystemExit(
+                    f"label {label!r} not in {side}'s final evaluations "
+                    f"(there: {sorted(set(frame['label']))})"
+                )
+        c = compare_episodes(ea, eb, label, alpha=args.alpha)
+        print(render(c, name_a, name_b, md=args.format == "md"))
+        print()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
