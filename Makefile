@@ -18,6 +18,7 @@ help: ## list the targets and the variables each one reads
 	@echo "  PY    python that creates .venv (install and every target needing it; now: $(PY))"
 	@echo "  RUNS  runs folder: demo writes RUNS/demo, figures reads RUNS (now: $(RUNS))"
 	@echo "  FIGS  figures folder: demo writes FIGS/demo, figures writes FIGS (now: $(FIGS))"
+	@echo "  TORCH_INDEX  install: index for torch==2.13.0 (e.g. https://download.pytorch.org/whl/cpu for the CPU build; now: $(or $(TORCH_INDEX),pip's default))"
 	@echo "  NAME  figures: only the runs launched with name=NAME (comma-separated; now: $(or $(NAME),all))"
 	@echo "  e.g.  make figures RUNS=/scratch/runs FIGS=/tmp/figs NAME=gallery"
 	@echo "Launcher help: .venv/bin/python -m sweep.launch --help"
@@ -25,7 +26,7 @@ help: ## list the targets and the variables each one reads
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q torch==2.13.0
+	$(BIN)/pip install -q torch==2.13.0 $(if $(TORCH_INDEX),--index-url $(TORCH_INDEX))
 	$(BIN)/pip install -q -e ".[dev]"
 	@touch $(STAMP)
 

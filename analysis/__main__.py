@@ -14,6 +14,9 @@ finished run folders' compact files (no models, checkpoints or buffers) into ``D
 ``python -m analysis compare A B [--name-a N] [--name-b N]`` compares two sweeps of one cell
 on their final evaluations (per-seed medians, Mann–Whitney, bootstrap CI):
 :mod:`analysis.compare`.
+
+``python -m analysis claims --runs results/runs [--write README.md]`` prints (or rewrites in
+the README) the paper's claims against the finished runs: :mod:`analysis.claims`.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
+from .claims import main as claims_main
 from .compare import main as compare_main
 from .figures import make_all, needed_with
 from .load import find_runs, load_all
@@ -37,6 +41,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return publish_main(argv[1:])
     if argv[:1] == ["compare"]:
         return compare_main(argv[1:])
+    if argv[:1] == ["claims"]:
+        return claims_main(argv[1:])
     parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")

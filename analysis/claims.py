@@ -1,0 +1,338 @@
+"""The paper's claims against the runs: the status box at the top of the README.
+
+``python -m analysis claims --runs results/runs [--write README.md]``
+
+Each claim names the runs it needs by their cell keys; its row gives the paper's numbers,
+ours at every training budget the finished runs hold (mean ± s.d. over seeds for the
+viscous Table's single episodes, medians of the final episodes for Wagner), the seeds, and
+a verdict: ``holds``, ``does not hold``, or ``not measured`` with what is missing
+(unfinished runs are counted, never used). ``--write`` replaces the text between
+:data:`BEGIN` and :data:`END` in the given file, so the box cannot drift from the runs;
+``tests/analysis/test_claims.py`` fails when the README's box differs from what the
+published runs give.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from .compare import compare_episodes
+from .load import Run, find_runs, load_episodes
+
+BEGIN = "<!-- claims:begin (python -m analysis claims --runs results/runs --write README.md) -->"
+END = "<!-- claims:end -->"
+
+
+@dataclass(frozen=True)
+class Row:
+    claim: str
+    paper: str
+    ours: str
+    budget: str
+    verdict: str
+
+
+def engine_of(run: Run) -> str:
+    """``engine.name`` of the run's ``config.yaml`` (``sb3`` when absent)."""
+    try:
+        doc = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
+    except (OSError, yaml.YAMLError):
+        return "sb3"
+    engine = doc.get("engine") or {}
+    return str(engine.get("name", "sb3")) if isinstance(engine, dict) else "sb3"
+
+
+def _match(run: Run, **keys: object) -> bool:
+    return all(run.cell.get(k) == v for k, v in keys.items())
+
+
+def _steps(n: float) -> str:
+    if n <= 0:
+        return "0"
+    e = int(np.floor(np.log10(n)))
+    m = n / 10**e
+    return f"10^{e}" if m == 1 else f"{m:g}·10^{e}"
+
+
+@dataclass
+class Runs:
+    """The finished and unfinished runs of a folder, with their final episodes."""
+
+    done: list[Run]
+    open: list[Run]
+    episodes: pd.DataFrame
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Runs:
+        runs = find_runs(folder)
+        done = [r for r in runs if r.complete]
+        return cls(done, [r for r in runs if not r.complete], load_episodes(done))
+
+    def select(self, engine: str | None = "sb3", **keys: object) -> tuple[list[Run], list[Run]]:
+        def ok(r: Run) -> bool:
+            return _match(r, **keys) and (engine is None or engine_of(r) == engine)
+
+        return [r for r in self.done if ok(r)], [r for r in self.open if ok(r)]
+
+    def frame(self, runs: list[Run], label: str) -> pd.DataFrame:
+        wanted = {str(r.path) for r in runs}
+        ep = self.episodes
+        return ep[(ep["run"].isin(wanted)) & (ep["label"] == label)]
+
+
+def _pending(open_runs: list[Run]) -> str:
+    if not open_runs:
+        return ""
+    parts = [
+        f"seed {r.cell.get('seed')} at {r.status.get('steps', '?')}/"
+        f"{r.status.get('total_steps', r.cell.get('total_steps', '?'))} steps"
+        for r in sorted(open_runs, key=lambda r: (str(r.cell.get("obs")), r.cell.get("seed") or 0))
+    ]
+    return "running: " + ", ".join(parts)
+
+
+# ---------------------------------------------------------------------------------------
+# viscous: the Table's representative and extreme episodes, RL trained on two pulses
+
+
+def _viscous_rl(runs: Runs, obs: str, label: str) -> dict[int, pd.Series]:
+    """Per training budget: the label's return of each finished two-pulse RL seed."""
+    done, _ = runs.select(env="viscous", agent="td3", disturbance="two_pulses", obs=obs, memory=4)
+    frame = runs.frame(done, label)
+    out: dict[int, pd.Series] = {}
+    for total, g in frame.groupby("total_steps"):
+        out[int(total)] = g.groupby("seed")["return"].mean()
+    return out
+
+
+def _best_p(runs: Runs, label: str) -> tuple[float, float] | None:
+    done, _ = runs.select(env="viscous")
+    ps = [r for r in done if str(r.cell.get("agent", "")).startswith("proportional")]
+    frame = runs.frame(ps, label)
+    if frame.empty:
+        return None
+    by_gain = frame.groupby("gain")["return"].mean()
+    return float(by_gain.max()), float(by_gain.idxmax())
+
+
+def _ms(x: pd.Series) -> str:
+    return f"{x.mean():.1f} ± {x.std(ddof=1):.1f}" if len(x) > 1 else f"{x.iloc[0]:.1f}"
+
+
+def _viscous_pending(runs: Runs) -> str:
+    _, open_p = runs.select(env="viscous", agent="td3", disturbance="two_pulses", obs="pressure")
+    _, open_n = runs.select(env="viscous", agent="td3", disturbance="two_pulses", obs="no_wake")
+    return _pending(open_p + open_n)
+
+
+def claim_pressure(runs: Runs) -> list[Row]:
+    claim = "viscous, representative episode: RL with pressure ≥ RL without"
+    paper = "84.5 ± 1.3 vs 79.4 ± 3.4 (10 seeds, 5·10^5 steps)"
+    p, n = (
+        _viscous_rl(runs, "pressure", "representative"),
+        _viscous_rl(runs, "no_wake", "representative"),
+    )
+    rows = []
+    for total in sorted(set(p) & set(n)):
+        a, b = p[total], n[total]
+        verdict = "holds" if a.mean() >= b.mean() else "does not hold"
+        rows.append(
+            Row(
+                claim,
+                paper,
+                f"{_ms(a)} vs {_ms(b)}",
+                f"{_steps(total)} steps, {len(a)} + {len(b)} seeds",
+                verdict,
+            )
+        )
+    if not rows:
+        rows.append(
+            Row(claim, paper, "—", "—", "not measured: " + (_viscous_pending(runs) or "no runs"))
+        )
+    return rows
+
+
+def _claim_rl_vs_p(runs: Runs, label: str, claim: str, paper: str) -> list[Row]:
+    best = _best_p(runs, label)
+    rows = []
+    p, n = _viscous_rl(runs, "pressure", label), _viscous_rl(runs, "no_wake", label)
+    for total in sorted(set(p) | set(n)):
+        if best is None:
+            break
+        parts, wins, seeds = [], [], []
+        for name, d in (("pressure", p), ("no pressure", n)):
+            if total in d:
+                parts.append(f"{name} {_ms(d[total])}")
+                wins.append(d[total].mean() > best[0])
+                seeds.append(f"{len(d[total])}")
+        ours = ", ".join(parts) + f" vs best P {best[0]:.1f} (K_p = {best[1]:g})"
+        verdict = "holds" if any(wins) else "does not hold"
+        if any(wins) and not all(wins):
+            verdict = "holds for " + ", ".join(
+                name for name, w in zip(("pressure", "no pressure"), wins, strict=False) if w
+            )
+        rows.append(
+            Row(claim, paper, ours, f"{_steps(total)} steps, {' + '.join(seeds)} seeds", verdict)
+        )
+    if not rows:
+        missing = []
+        if best is None:
+            missing.append(f"no finished P-control run on the {label} episode")
+        if not (p or n):
+            missing.append(_viscous_pending(runs) or "no finished two-pulse RL run")
+        rows.append(Row(claim, paper, "—", "—", "not measured: " + "; ".join(missing)))
+    return rows
+
+
+def claim_representative(runs: Runs) -> list[Row]:
+    return _claim_rl_vs_p(
+        runs,
+        "representative",
+        "viscous, representative episode: RL > best P-control",
+        "84.5 ± 1.3 (pressure), 79.4 ± 3.4 vs 76.5 (K_p = 0.5)",
+    )
+
+
+def claim_extreme(runs: Runs) -> list[Row]:
+    return _claim_rl_vs_p(
+        runs,
+        "extreme",
+        "viscous, extreme episode: RL > P-control",
+        "−26.3 ± 11.1 (pressure), 0.1 ± 10.5 vs −79.9 (K_p = 0.75)",
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# Wagner: smooth-trained RL against LQG; the population engine against SB3
+
+
+def claim_wagner_smooth(runs: Runs) -> list[Row]:
+    claim = "Wagner, smooth episodes: RL trained on smooth ≥ LQG (median)"
+    paper = "exceeds LQG (figure; 10 seeds × 100 episodes, 10^6 steps)"
+    done, open_ = runs.select(
+        env="wagner", agent="td3", disturbance="smooth", obs="full_wake", memory=2
+    )
+    lqg, _ = runs.select(env="wagner", agent="lqg")
+    lq = runs.frame(lqg, "smooth")
+    rows = []
+    rl = runs.frame(done, "smooth")
+    for total, g in rl.groupby("total_steps"):
+        if lq.empty:
+            break
+        seeds = g.groupby("seed")["return"].median()
+        ours = (
+            f"{g['return'].median():.1f} vs {lq['return'].median():.1f} "
+            f"({(seeds > lq['return'].median()).sum()} of {len(seeds)} seeds above)"
+        )
+        verdict = "holds" if g["return"].median() >= lq["return"].median() else "does not hold"
+        rows.append(
+            Row(
+                claim,
+                paper,
+                ours,
+                f"{_steps(int(total))} steps, {len(seeds)} seeds × {len(g) // len(seeds)} episodes",
+                verdict,
+            )
+        )
+    if not rows:
+        why = "no finished LQG run" if lq.empty else (_pending(open_) or "no finished run")
+        rows.append(Row(claim, paper, "—", "—", f"not measured: {why}"))
+    return rows
+
+
+def claim_population(runs: Runs) -> list[Row]:
+    claim = "population engine (fp32) = SB3 engine, smooth-trained Wagner cell, smooth episodes"
+    paper = "— (ours)"
+    keys = {
+        "env": "wagner",
+        "agent": "td3",
+        "disturbance": "smooth",
+        "obs": "full_wake",
+        "memory": 2,
+    }
+    sb3, open_s = runs.select("sb3", **keys)
+    pop, open_p = runs.select("population", **keys)
+    a, b = runs.frame(sb3, "smooth"), runs.frame(pop, "smooth")
+    if a["seed"].nunique() < 2 or b["seed"].nunique() < 2:
+        why = _pending(open_s + open_p) or "fewer than 2 finished seeds per engine"
+        return [Row(claim, paper, "—", "—", f"not measured: {why}")]
+    c = compare_episodes(a, b, "smooth")
+    lo, hi = c.ci
+    ours = (
+        f"median {c.a_pooled_median:.1f} (SB3) vs {c.b_pooled_median:.1f} (population); "
+        f"Δ mean of seed medians {c.mean_diff:+.2f} [{lo:.2f}, {hi:.2f}], "
+        f"Mann–Whitney p = {c.mannwhitney_p:.2f}"
+    )
+    totals = sorted({int(t) for t in a["total_steps"]})
+    seeds = f"{a['seed'].nunique()} + {b['seed'].nunique()} seeds"
+    budget = f"{'/'.join(_steps(t) for t in totals)} steps, {seeds}"
+    verdict = (
+        "holds (no difference detected)"
+        if c.verdict.startswith("no")
+        else f"does not hold ({c.verdict.replace('B', 'population').replace('A', 'SB3')})"
+    )
+    return [Row(claim, paper, ours, budget, verdict)]
+
+
+CLAIMS: tuple[Callable[[Runs], list[Row]], ...] = (
+    claim_pressure,
+    claim_representative,
+    claim_extreme,
+    claim_wagner_smooth,
+    claim_population,
+)
+
+
+def claims_table(folder: str | Path) -> list[Row]:
+    runs = Runs.load(folder)
+    return [row for claim in CLAIMS for row in claim(runs)]
+
+
+def render(rows: Sequence[Row], folder: str) -> str:
+    """The Markdown box (table plus one line saying where it comes from)."""
+    lines = [
+        "| claim | paper | ours | budget, seeds | verdict |",
+        "|---|---|---|---|---|",
+        *(f"| {r.claim} | {r.paper} | {r.ours} | {r.budget} | {r.verdict} |" for r in rows),
+        "",
+        f"Generated from the finished runs in `{folder}` by `python -m analysis claims` "
+        "(details and figures: [docs/results.md](docs/results.md)).",
+    ]
+    return "\n".join(lines)
+
+
+def replace_box(text: str, box: str) -> str:
+    """``text`` with the part between :data:`BEGIN` and :data:`END` replaced by ``box``."""
+    try:
+        head, rest = text.split(BEGIN, 1)
+        _, tail = rest.split(END, 1)
+    except ValueError as err:
+        raise SystemExit(f"the markers {BEGIN!r} … {END!r} are not both in the file") from err
+    return f"{head}{BEGIN}\n{box}\n{END}{tail}"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m analysis claims", description=__doc__)
+    parser.add_argument("--runs", type=Path, default=Path("results/runs"))
+    parser.add_argument("--write", type=Path, default=None, help="file whose box to replace")
+    args = parser.parse_args(argv)
+    if not args.runs.is_dir():
+        raise SystemExit(f"--runs {args.runs}: not a folder")
+    box = render(claims_table(args.runs), args.runs.as_posix())
+    if args.write is None:
+        print(box)
+    else:
+        args.write.write_text(replace_box(args.write.read_text(), box))
+        print(f"{args.write}: status box rewritten from {args.runs}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,148 @@
+"""The claims table (README status box): verdicts from the runs, and no drift."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from analysis.claims import BEGIN, END, claims_table, render, replace_box
+
+from .fixture_runs import episodes, write_run
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _set(run: Path, **cell) -> None:
+    doc = yaml.safe_load((run / "config.yaml").read_text())
+    doc["cell"].update(cell)
+    (run / "config.yaml").write_text(yaml.safe_dump(doc))
+
+
+def _viscous_rl(root: Path, obs: str, returns: dict[str, list[float]], total: int) -> None:
+    n = len(next(iter(returns.values())))
+    for seed in range(n):
+        finals = {
+            label: (episodes([values[seed]], env="viscous"), None, None)
+            for label, values in returns.items()
+        }
+        run = write_run(root, "h", "viscous", "two_pulses", obs, 4, "td3", seed, finals=finals)
+        _set(run, total_steps=total)
+
+
+def _p(root: Path, gain: float, rep: float, ext: float) -> None:
+    finals = {
+        "representative": (episodes([rep], env="viscous"), None, None),
+        "extreme": (episodes([ext], env="viscous"), None, None),
+    }
+    write_run(
+        root, "t", "viscous", "two_pulses", "no_wake", 4, f"proportional-{gain}", 0, finals=finals
+    )
+
+
+def _rows(root: Path) -> dict[str, list]:
+    out: dict[str, list] = {}
+    for row in claims_table(root):
+        out.setdefault(row.claim, []).append(row)
+    return out
+
+
+def test_viscous_claims_follow_the_numbers(tmp_path):
+    _viscous_rl(
+        tmp_path, "pressure", {"representative": [80, 82, 84], "extreme": [-60, -50, -55]}, 100_000
+    )
+    _viscous_rl(
+        tmp_path, "no_wake", {"representative": [78, 79, 80], "extreme": [-40, -30, -35]}, 100_000
+    )
+    _p(tmp_path, 0.25, 70.0, -90.0)
+    _p(tmp_path, 0.5, 76.0, -82.0)
+    rows = _rows(tmp_path)
+    pressure = rows["viscous, representative episode: RL with pressure ≥ RL without"]
+    assert [r.verdict for r in pressure] == ["holds"]
+    assert pressure[0].ours == "82.0 ± 2.0 vs 79.0 ± 1.0"
+    assert pressure[0].budget == "10^5 steps, 3 + 3 seeds"
+    rep = rows["viscous, representative episode: RL > best P-control"][0]
+    assert "best P 76.0 (K_p = 0.5)" in rep.ours and rep.verdict == "holds"
+    ext = rows["viscous, extreme episode: RL > P-control"][0]
+    assert "best P -82.0 (K_p = 0.5)" in ext.ours and ext.verdict == "holds"
+
+
+def test_verdicts_turn_when_the_order_does(tmp_path):
+    _viscous_rl(tmp_path, "pressure", {"representative": [70, 71, 72]}, 20_000)
+    _viscous_rl(tmp_path, "no_wake", {"representative": [78, 79, 80]}, 20_000)
+    _p(tmp_path, 0.5, 76.0, -82.0)
+    rows = _rows(tmp_path)
+    pressure = rows["viscous, representative episode: RL with pressure ≥ RL without"][0]
+    assert pressure.verdict == "does not hold" and pressure.budget.startswith("2·10^4 steps")
+    rep = rows["viscous, representative episode: RL > best P-control"][0]
+    assert rep.verdict == "holds for no pressure"
+
+
+def test_unfinished_runs_are_counted_not_used(tmp_path):
+    _viscous_rl(tmp_path, "pressure", {"representative": [90.0]}, 100_000)
+    run = tmp_path / "h" / "viscous__two_pulses__pressure__m4__td3" / "seed_0"
+    (run / "status.json").write_text(
+        json.dumps({"state": "running", "steps": 23_000, "total_steps": 100_000})
+    )
+    rows = _rows(tmp_path)
+    pressure = rows["viscous, representative episode: RL with pressure ≥ RL without"][0]
+    assert pressure.verdict == "not measured: running: seed 0 at 23000/100000 steps"
+    assert pressure.ours == "—"
+
+
+@pytest.mark.parametrize("shift", [0.0, 10.0])
+def test_wagner_and_population_claims(tmp_path, shift):
+    rng = np.random.default_rng(0)
+    draws = [176.0 + rng.normal(0.0, 2.0, 30) for _ in range(5)]
+    for name, engine in (("s", "sb3"), ("p", "population")):
+        for seed in range(5):
+            values = draws[seed] + (shift if engine == "population" else 0.0)
+            run = write_run(
+                tmp_path,
+                name,
+                "wagner",
+                "smooth",
+                "full_wake",
+                2,
+                "td3",
+                seed,
+                finals={"smooth": (episodes(values), None, None)},
+            )
+            doc = yaml.safe_load((run / "config.yaml").read_text())
+            doc["engine"] = {"name": engine}
+            (run / "config.yaml").write_text(yaml.safe_dump(doc))
+            _set(run, total_steps=50_000)
+    write_run(
+        tmp_path,
+        "b",
+        "wagner",
+        "mixed",
+        "no_wake",
+        1,
+        "lqg",
+        0,
+        finals={"smooth": (episodes(np.full(50, 173.0)), None, None)},
+    )
+    rows = {r.claim: r for r in claims_table(tmp_path)}
+    wagner = rows["Wagner, smooth episodes: RL trained on smooth ≥ LQG (median)"]
+    assert wagner.verdict == "holds"  # only the SB3 seeds: 5 seeds × 30 episodes
+    assert wagner.budget == "5·10^4 steps, 5 seeds × 30 episodes"
+    pop = rows["population engine (fp32) = SB3 engine, smooth-trained Wagner cell, smooth episodes"]
+    if shift == 0.0:
+        assert pop.verdict == "holds (no difference detected)"
+    else:
+        assert pop.verdict == "does not hold (population higher)"
+        assert "Δ mean of seed medians +10.00" in pop.ours
+    assert "5 + 5 seeds" in pop.budget
+
+
+def test_readme_box_is_what_the_published_runs_give():
+    """The status box may only change with the runs: rewrite it with ``python -m analysis
+    claims --runs results/runs --write README.md``."""
+    readme = (ROOT / "README.md").read_text()
+    assert BEGIN in readme and END in readme
+    box = render(claims_table(ROOT / "results" / "runs"), "results/runs")
+    assert replace_box(readme, box) == readme
