@@ -1,0 +1,5 @@
+- agent=lqg_designed
+- experiment=wagner_baselines
+- name=popstudy_baselines
+- runs_dir=/work/main/runs/popstudy
+- progress=log
