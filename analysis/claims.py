@@ -122,6 +122,10 @@ def _best_p(runs: Runs, label: str) -> tuple[float, float] | None:
     return float(by_gain.max()), float(by_gain.idxmax())
 
 
+def _n(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
 def _ms(x: pd.Series) -> str:
     return f"{x.mean():.1f} ± {x.std(ddof=1):.1f}" if len(x) > 1 else f"{x.iloc[0]:.1f}"
 
@@ -224,20 +228,24 @@ def claim_wagner_smooth(runs: Runs) -> list[Row]:
     rows = []
     rl = runs.frame(done, "smooth")
     for total, g in rl.groupby("total_steps"):
-        if lq.empty:
+        same = lq[lq["episode_seed"].isin(set(g["episode_seed"]))]  # LQG on RL's episodes
+        if same.empty:
             break
+        level = float(same["return"].median())
         seeds = g.groupby("seed")["return"].median()
+        shared = same["episode_seed"].nunique()
         ours = (
-            f"{g['return'].median():.1f} vs {lq['return'].median():.1f} "
-            f"({(seeds > lq['return'].median()).sum()} of {len(seeds)} seeds above)"
+            f"{g['return'].median():.1f} vs {level:.1f} on the same {shared} episodes "
+            f"({(seeds > level).sum()} of {len(seeds)} seeds above)"
         )
-        verdict = "holds" if g["return"].median() >= lq["return"].median() else "does not hold"
+        verdict = "holds" if g["return"].median() >= level else "does not hold"
+        per_seed = len(g) // len(seeds)
         rows.append(
             Row(
                 claim,
                 paper,
                 ours,
-                f"{_steps(int(total))} steps, {len(seeds)} seeds × {len(g) // len(seeds)} episodes",
+                f"{_steps(int(total))} steps, {_n(len(seeds), 'seed')} × {per_seed} episodes",
                 verdict,
             )
         )

@@ -124,12 +124,14 @@ def test_wagner_and_population_claims(tmp_path, shift):
         1,
         "lqg",
         0,
-        finals={"smooth": (episodes(np.full(50, 173.0)), None, None)},
+        # LQG on RL's 30 episodes 173, on 50 more 300: only the shared ones may count
+        finals={"smooth": (episodes(np.r_[np.full(30, 173.0), np.full(50, 300.0)]), None, None)},
     )
     rows = {r.claim: r for r in claims_table(tmp_path)}
     wagner = rows["Wagner, smooth episodes: RL trained on smooth ≥ LQG (median)"]
     assert wagner.verdict == "holds"  # only the SB3 seeds: 5 seeds × 30 episodes
     assert wagner.budget == "5·10^4 steps, 5 seeds × 30 episodes"
+    assert "vs 173.0 on the same 30 episodes (5 of 5 seeds above)" in wagner.ours
     pop = rows["population engine (fp32) = SB3 engine, smooth-trained Wagner cell, smooth episodes"]
     if shift == 0.0:
         assert pop.verdict == "holds (no difference detected)"
