@@ -42,13 +42,15 @@ def explain(err: Exception, override_keys: dict[str, str], root: Any) -> ConfigE
     msg = str(err)
     if isinstance(err, MissingConfigException) and err.missing_cfg_file:
         group, _, value = str(err.missing_cfg_file).rpartition("/")
-        allowed = ", ".join(err.options or []) or "none"
+        allowed = ", ".join(err.options or _group_options(group)) or "none"
         return ConfigError(f"{group}={value} is not an option; allowed: {allowed}")
     m = re.match(r"Could not override '([^']+)'", msg)
     if m:
         key = m.group(1)
         parent, _, _ = key.rpartition(".")
         node = OmegaConf.select(root, parent) if parent else root
+        if key.startswith("perturb.") and node is None:
+            return _perturb_key(key, override_keys)
         keys = ", ".join(node.keys()) if hasattr(node, "keys") else "none"
         return ConfigError(
             f"{key}={override_keys.get(key, '?')}: no such key; allowed keys here: {keys} "
@@ -64,6 +66,32 @@ def explain(err: Exception, override_keys: dict[str, str], root: Any) -> ConfigE
     if m:
         return ConfigError(f"{m.group(1)}: several values sweep only with -m (multirun)")
     return ConfigError(msg.splitlines()[0])
+
+
+def _group_options(group: str) -> list[str]:
+    from sweep.cell.options import options  # noqa: PLC0415
+
+    return list(options(group))
+
+
+def _perturb_key(key: str, override_keys: dict[str, str]) -> ConfigError:
+    """An override under ``perturb.<name>``: the perturbation not selected, or its keys."""
+    from sweep.cell.options import options, raw_option  # noqa: PLC0415
+
+    name = key.split(".")[1]
+    selected = re.split(r"[\[\],\s]+", override_keys.get("perturb", ""))
+    value = override_keys.get(key, "?")
+    if name not in options("perturb"):
+        allowed = ", ".join(options("perturb"))
+        return ConfigError(f"{key}={value}: no perturbation {name!r}; allowed: {allowed}")
+    if name not in selected:
+        return ConfigError(f"{key}={value}: +perturb=[{name}] selects that perturbation first")
+    node: Any = raw_option("perturb", name)
+    for part in key.split(".")[1:-1]:
+        node = node.get(part, {}) if isinstance(node, dict) else {}
+    keys = ", ".join(node) if isinstance(node, dict) and node else "none"
+    adds = f" (+{key}=… adds a channel)" if key.split(".")[-2] == "scale" else ""
+    return ConfigError(f"{key}={value}: no such key; allowed keys here: {keys}{adds}")
 
 
 def _jobs(overrides: list[str], sweeper_params: dict[str, Any]) -> list[list[str]]:

@@ -20,8 +20,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sweep.cell.config import FinalEvalConf, Option, SweepConfig, check_ranges
+from sweep.building import parameters
+from sweep.cell.config import FinalEvalConf, Option, SweepConfig, check_perturb, check_ranges
 from sweep.cell.options import check_fits, resolve_option
+from sweep.config_errors import ConfigError
 from sweep.controllers.base import lift_index
 
 #: Builds of option objects in this process, by ``(group, name)``: a disturbance or an
@@ -71,6 +73,9 @@ class Cell:
     disturbances: dict[str, Any]  # training, checkpoint-evaluation and final disturbances
     lift_index: int
     final_evals: tuple[FinalEvalConf, ...] = field(default=())
+    # built perturbations (sweep.envs.perturb) by phase: "train", "eval", and the label of
+    # each final evaluation that names its own (docs/perturbations.md)
+    perturbations: dict[str, tuple[Any, ...]] = field(default_factory=dict)
 
     # -- identity ----------------------------------------------------------------------
     @property
@@ -104,22 +109,32 @@ class Cell:
         return f"{self.folder.parent.name}/{self.folder.name}"
 
     # -- envs and agents ---------------------------------------------------------------
-    def spec(self, disturbance: str | None = None, **extra: Any) -> dict[str, Any]:
+    def spec(
+        self, disturbance: str | None = None, perturb: str = "eval", **extra: Any
+    ) -> dict[str, Any]:
         """The env spec (``sweep.evaluation.rollouts``) on ``disturbance`` (default: the
-        training one), with the built parts: ``{env, memory, disturbance, obs, **constants}``."""
+        training one), with the built parts: ``{env, memory, disturbance, obs, **constants}``
+        and, when there are any, the perturbations of phase ``perturb`` (``eval``,
+        ``train`` or a final evaluation's label) under ``perturb``."""
         name = disturbance or self.disturbance
         if name not in self.disturbances:
             have = ", ".join(sorted(self.disturbances))
             raise KeyError(f"{self.label}: no disturbance {name!r} composed (have {have})")
         out = {"env": self.env, "memory": self.memory, **self.constants}
         out.update(disturbance=self.disturbances[name], obs=self.obs, **extra)
+        if perturb not in ("train", "eval") and perturb not in self.perturbations:
+            have = ", ".join(sorted(self.perturbations))
+            raise KeyError(f"{self.label}: no perturbations {perturb!r} composed (have {have})")
+        if self.perturbations.get(perturb):
+            out["perturb"] = self.perturbations[perturb]
         return out
 
-    def make_env(self, disturbance: str | None = None, **extra: Any):
-        """A gymnasium env of this cell (memory wrapper included)."""
+    def make_env(self, disturbance: str | None = None, perturb: str = "train", **extra: Any):
+        """A gymnasium env of this cell (memory wrapper included) with the perturbations
+        of phase ``perturb`` (default: training's)."""
         from sweep.envs import make_env  # noqa: PLC0415
 
-        return make_env(**self.spec(disturbance, **extra))
+        return make_env(**self.spec(disturbance, perturb, **extra))
 
     def make_agent(self, env: Any):
         """The learning agent on ``env`` (its option's ``_target_``, seeded)."""
@@ -177,10 +192,48 @@ def resolve(cfg: Any) -> SweepConfig:
             for fe in obj.final_evals:
                 fe.episodes = min(fe.episodes, cap)
                 fe.series = min(fe.series, fe.episodes)
+    for fe in obj.final_evals:  # a final evaluation's perturbations by option name
+        if fe.perturb is not None:
+            fe.perturb = {
+                n: perturb_option(n, {k: v for k, v in (p or {}).items() if k != "_target_"})
+                if "_target_" not in (p or {})
+                else dict(p)
+                for n, p in fe.perturb.items()
+            }
     names = set(obj.disturbance.eval) | {fe.disturbance for fe in obj.final_evals}
     for n in sorted(names - {obj.disturbance.name} - set(obj.eval_disturbances)):
         obj.eval_disturbances[n] = resolve_option(root, "disturbance", n)
     return obj
+
+
+def perturb_option(name: str, params: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The node of ``conf/perturb/<name>.yaml`` with ``params`` replacing its values."""
+    from sweep.cell.options import options, raw_option  # noqa: PLC0415
+
+    if name not in options("perturb"):
+        allowed = ", ".join(options("perturb"))
+        raise ConfigError(f"unknown perturbation {name!r}; allowed: {allowed}")
+    return {**raw_option("perturb", name)[name], **dict(params or {})}
+
+
+def phase_nodes(cfg: SweepConfig, phase: str) -> dict[str, dict[str, Any]]:
+    """The perturbation nodes that apply to ``phase`` (``train`` or ``eval``), in order."""
+    return {
+        n: dict(node)
+        for n, node in cfg.perturb.items()
+        if node.get("apply", "both") in ("both", phase)
+    }
+
+
+def _perturbation(node: Mapping[str, Any], context: Mapping[str, Any]) -> Any:
+    key = json.dumps(["perturb", dict(node), dict(context)], sort_keys=True, default=str)
+    if key not in _PARTS:
+        from sweep.building import build  # noqa: PLC0415
+
+        params = {k: v for k, v in node.items() if k != "apply"}
+        _PARTS[key] = build(params, **context)
+        BUILDS[("perturb", str(node.get("name")))] += 1
+    return _PARTS[key]
 
 
 def disturbance_node(cfg: SweepConfig, name: str) -> dict[str, Any]:
@@ -202,6 +255,9 @@ def compose(cfg: Any, runs_dir: str | Path | None = None) -> Cell:
     was moved)."""
     obj = resolve(cfg)
     check_ranges(obj)
+    for i, fe in enumerate(obj.final_evals):
+        if fe.perturb is not None:
+            check_perturb(fe.perturb, f"final_evals[{i}].perturb")
     constants = env_constants(obj)
     env = obj.env.name
     names = [obj.disturbance.name, *obj.disturbance.eval, *(f.disturbance for f in obj.final_evals)]
@@ -212,6 +268,18 @@ def compose(cfg: Any, runs_dir: str | Path | None = None) -> Cell:
     obs = _part("obs", env, obj.obs.node, constants)
     if not obj.agent.trained:  # a baseline's option builds (and fails) here, not mid-run
         obj.agent.build(lift_index=lift_index(obs.size, obj.memory))
+    from sweep.envs import part_context  # noqa: PLC0415
+
+    kw = dict(constants)
+    context = {**part_context(env, kw.pop("fidelity", "paper"), **kw), "obs_names": obs.names}
+    perturbations = {
+        phase: tuple(_perturbation(n, context) for n in phase_nodes(obj, phase).values())
+        for phase in ("train", "eval")
+    }
+    for fe in obj.final_evals:
+        if fe.perturb is not None:
+            label = final_label(fe.disturbance, fe.terminate_on_lift, fe.perturb)
+            perturbations[label] = tuple(_perturbation(n, context) for n in fe.perturb.values())
     root = Path(obj.runs_dir if runs_dir is None else runs_dir)
     budget = Budget(
         total_steps=obj.total_steps,
@@ -234,7 +302,29 @@ def compose(cfg: Any, runs_dir: str | Path | None = None) -> Cell:
         disturbances=disturbances,
         lift_index=lift_index(obs.size, obj.memory),
         final_evals=tuple(obj.final_evals),
+        perturbations=perturbations,
     )
+
+
+def final_label(
+    disturbance: str, terminate_on_lift: bool = False, perturb: Mapping[str, Any] | None = None
+) -> str:
+    """The folder name of a final evaluation: ``<disturbance>[-terminate]``, then, when it
+    names its own perturbations, ``+<name>-<param><value>…`` for each (its numeric
+    parameters), or ``+clean`` for none: ``smooth+sensor_noise-sigma0.1``."""
+    out = disturbance + ("-terminate" if terminate_on_lift else "")
+    if perturb is None:
+        return out
+    if not perturb:
+        return out + "+clean"
+    for name, node in perturb.items():
+        nums = sorted(
+            (k, v)
+            for k, v in parameters(node).items()
+            if isinstance(v, int | float) and not isinstance(v, bool)
+        )
+        out += "+" + name + "".join(f"-{k}{v:g}" for k, v in nums)
+    return out
 
 
 def validate(cfg: Any) -> Cell:

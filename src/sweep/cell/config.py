@@ -17,7 +17,7 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
 from sweep.building import build, parameters
-from sweep.cell.options import check_fits
+from sweep.cell.options import check_fits, options
 from sweep.config_errors import ConfigError
 
 
@@ -139,6 +139,9 @@ class FinalEvalConf:
     series: int = 3
     terminate_on_lift: bool = False
     vorticity: bool = False
+    # None: the run's own evaluation perturbations; a mapping {option: {param: value}} (of
+    # conf/perturb/, {} for none) replaces them and names the folder (docs/perturbations.md)
+    perturb: dict[str, Any] | None = None
 
 
 @dataclass
@@ -163,6 +166,9 @@ class SweepConfig:
     progress: str = "auto"  # auto (bar on a terminal, log lines otherwise) | bar | log | off
     logger: str = "none"  # none | tensorboard: event files in the run folder (training/tensorboard)
     final_evals: list[FinalEvalConf] = field(default_factory=list)
+    # sensor and actuator perturbations (conf/perturb/, docs/perturbations.md): name → node,
+    # applied in order, each to training and/or evaluation (its ``apply``)
+    perturb: dict[str, Any] = field(default_factory=dict)
     eval_seed_base: int = 1_000_000
     final_seed_base: int = 2_000_000
     # every disturbance the run evaluates on, by name, resolved in this config's context
@@ -276,9 +282,28 @@ def check_ranges(cfg: SweepConfig) -> None:
         raise _reject("progress", cfg.progress, ", ".join(PROGRESS))
     if not cfg.name or "/" in cfg.name:
         raise _reject("name", repr(cfg.name), "a non-empty folder name without '/'")
+    check_perturb(cfg.perturb)
     check_runs_dir(cfg.runs_dir)
     _check_logger(cfg)
     check_engine(cfg.engine, trained=cfg.agent.trained, env=env)
+
+
+#: When a perturbation applies: to training and evaluation, or to one of them.
+PERTURB_APPLY = ("both", "train", "eval")
+
+
+def check_perturb(perturb: Mapping[str, Any], key: str = "perturb") -> None:
+    """Each perturbation is a node with a ``_target_`` (an option of ``conf/perturb/``)
+    and an ``apply`` of :data:`PERTURB_APPLY`."""
+    for name, node in perturb.items():
+        if not isinstance(node, Mapping) or "_target_" not in node:
+            raise ConfigError(
+                f"{key}.{name} is not a perturbation; allowed: {', '.join(options('perturb'))} "
+                f"(+perturb=[{name}] selects one)"
+            )
+        apply = node.get("apply", "both")
+        if apply not in PERTURB_APPLY:
+            raise _reject(f"{key}.{name}.apply", apply, ", ".join(PERTURB_APPLY))
 
 
 ENGINES = ("sb3", "population")

@@ -12,7 +12,7 @@ gymnasium ids ``sweep/Wagner-v0`` and ``sweep/Viscous-v0`` (registered by ``swee
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -20,6 +20,7 @@ import gymnasium as gym
 from sweep.building import build, check_fits
 from sweep.config_errors import ConfigError, check_choice, check_positive_int
 from sweep.envs.memory import MemoryWrapper
+from sweep.envs.perturb import PerturbWrapper
 from sweep.envs.wagner import WagnerEnv, WagnerEnvParams
 
 ENVS = ("wagner", "viscous")
@@ -77,9 +78,11 @@ def make_env(
     obs: Any = None,
     fidelity: str = "paper",
     forcing: str | None = None,
+    perturb: Sequence[Any] = (),
     **kwargs: Any,
 ) -> gym.Env:
-    """Build an env by name with its memory wrapper (memory = 1: no stacking)."""
+    """Build an env by name with its perturbations (:mod:`sweep.envs.perturb`, built
+    objects, applied in order) and its memory wrapper (memory = 1: no stacking)."""
     check_choice("env", env, ENVS)
     memory = check_positive_int("memory", memory, 1)
     dist, obs_set = build_parts(env, disturbance, obs, fidelity, forcing, **kwargs)
@@ -89,6 +92,8 @@ def make_env(
         from sweep.envs.viscous import ViscousEnv  # noqa: PLC0415 (heavy; only when asked)
 
         base = ViscousEnv(dist, obs_set, **kwargs)
+    if perturb:
+        base = PerturbWrapper(base, perturb)
     return MemoryWrapper(base, memory) if memory > 1 else base
 
 

@@ -25,6 +25,7 @@ from gymnasium.utils import seeding
 from sweep.controllers.base import Controller, lift_index
 from sweep.envs import build_parts, make_env
 from sweep.envs.memory import push
+from sweep.envs.perturb import Perturbed
 from sweep.envs.pomdp import check_action
 from sweep.envs.wagner import WagnerEnvParams, WagnerPOMDP
 from sweep.evaluation.records import _record, split_spec
@@ -35,6 +36,7 @@ SERIES_KEYS = ("t", "h_ddot", "alpha_ddot", "alpha", "alpha_dot", "c_L")
 def spec_lift_index(spec: dict[str, Any]) -> int:
     """Where the newest lift observation sits in this spec's (stacked) observation."""
     name, memory, kw = split_spec(spec)
+    kw.pop("perturb", None)
     _, obs_set = build_parts(name, kw.pop("disturbance", None), kw.pop("obs", None), **kw)
     return lift_index(obs_set.size, memory)
 
@@ -53,7 +55,9 @@ def evaluate(
     ``batched=None`` batches the Wagner env (all episodes in one array) and the viscous env
     with ``backend="torch"`` in the spec (``sweep.evaluation.viscous``: B flows per solver
     call) and runs the others sequentially; ``batched=False`` forces gymnasium rollouts
-    (the reference path).
+    (the reference path). Perturbations (the spec's ``perturb``, :mod:`sweep.envs.perturb`)
+    apply on the batched Wagner path and the gymnasium path with the same arithmetic; a
+    perturbed viscous spec runs sequentially (the batched torch path has none).
     ``progress(done, total)`` is called after each sequential episode, or each wave of a
     batched viscous evaluation (long evaluations).
     """
@@ -61,6 +65,8 @@ def evaluate(
     name = split_spec(spec)[0]
     if batched is None:
         batched = name == "wagner" or spec.get("backend", "numpy") == "torch"
+    if batched and name == "viscous" and spec.get("perturb"):
+        batched = False
     if batched and name == "viscous":
         from sweep.evaluation.viscous import evaluate_viscous_batched  # noqa: PLC0415 (torch)
 
@@ -109,6 +115,7 @@ def evaluate_batched(controller, spec, seeds, terminate_on_lift=False, series=0)
     if name != "wagner":
         raise ValueError(f"batched evaluation exists for env='wagner' only, not {name!r}")
     seeds = [int(s) for s in seeds]
+    perturbations = kw.pop("perturb", ())
     dist, obs_set = build_parts(name, kw.pop("disturbance", None), kw.pop("obs", None), **kw)
     params = WagnerEnvParams(**{**kw, "terminate_on_lift": terminate_on_lift})
     core = WagnerPOMDP(params, dist, obs_set)
@@ -116,7 +123,14 @@ def evaluate_batched(controller, spec, seeds, terminate_on_lift=False, series=0)
     h = np.stack([core.disturbance.sample(seeding.np_random(s)[0]) for s in seeds])
     frame = core.obs_size
     stack = np.zeros((b, frame * memory), dtype=np.float32)
-    push(stack, core.reset(h).astype(np.float32))
+    # as PerturbWrapper on WagnerEnv: float32 frames in, float32 frames out
+    perturbed = Perturbed(perturbations, seeds, obs_set.names) if perturbations else None
+
+    def observe(o: np.ndarray) -> np.ndarray:
+        o = o.astype(np.float32)
+        return o if perturbed is None else perturbed.observe(o).astype(np.float32)
+
+    push(stack, observe(core.reset(h)))
     controller.reset(b)
     alive = np.ones(b, dtype=bool)
     ret, length = np.zeros(b), np.zeros(b, dtype=int)
@@ -125,8 +139,10 @@ def evaluate_batched(controller, spec, seeds, terminate_on_lift=False, series=0)
     for k in range(n):
         action, _ = controller.predict(stack, deterministic=True)
         a = check_action(action, b)
+        if perturbed is not None:
+            a = perturbed.act(a)
         obs, cl, reward, violation, before = core.step(a)
-        push(stack, obs.astype(np.float32))
+        push(stack, observe(obs))
         live = np.flatnonzero(alive)
         ret[live] += reward[live]
         length[live] += 1

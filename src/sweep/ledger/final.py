@@ -20,6 +20,7 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from sweep.cell.compose import Cell, compose
+from sweep.cell.compose import final_label as compose_label
 from sweep.cell.config import FinalEvalConf, SweepConfig
 from sweep.config_errors import ConfigError
 from sweep.controllers import PolicyController
@@ -45,8 +46,20 @@ def progress_logger(label: str, every: int = 0) -> Callable[[int, int], None]:
     return report
 
 
-def final_label(disturbance: str, terminate_on_lift: bool = False) -> str:
-    return disturbance + ("-terminate" if terminate_on_lift else "")
+def final_label(
+    disturbance: str, terminate_on_lift: bool = False, perturb: dict[str, Any] | None = None
+) -> str:
+    """``final/<label>``: :func:`sweep.cell.compose.final_label`."""
+    return compose_label(disturbance, terminate_on_lift, perturb)
+
+
+def applied_perturbations(spec: dict[str, Any]) -> list[dict[str, Any]]:
+    """What a spec's perturbations are, for ``meta.json``: name and parameters of each."""
+    out = []
+    for p in spec.get("perturb", ()):
+        params = {k: v for k, v in dataclasses.asdict(p).items() if k != "obs_names"}
+        out.append(params)
+    return out
 
 
 def load_run_config(run: RunDir) -> SweepConfig:
@@ -61,11 +74,17 @@ def load_run_config(run: RunDir) -> SweepConfig:
     return cfg
 
 
-def run_cell_of(path: str | Path, disturbances: tuple[str, ...] = ()) -> Cell:
+def run_cell_of(
+    path: str | Path,
+    disturbances: tuple[str, ...] = (),
+    final_evals: tuple[FinalEvalConf, ...] = (),
+) -> Cell:
     """The :class:`Cell` of an existing run folder (its ``config.yaml``), wherever the
-    folder now lies, with ``disturbances`` composed too (evaluations it did not list)."""
+    folder now lies, with ``disturbances`` composed too (evaluations it did not list) and
+    ``final_evals`` added to its final evaluations (their perturbations built)."""
     run = RunDir(path)
     cfg = load_run_config(run)
+    cfg.final_evals.extend(final_evals)
     listed = {
         cfg.disturbance.name,
         *cfg.disturbance.eval,
@@ -120,13 +139,14 @@ def final_evaluate(
     disturbance, episodes, series = fe.disturbance, fe.episodes, fe.series
     terminate_on_lift, vorticity = fe.terminate_on_lift, fe.vorticity
     seed_base = cell.budget.final_seed_base if seed_base is None else seed_base
-    out = run.final / final_label(disturbance, terminate_on_lift)
+    label = final_label(disturbance, terminate_on_lift, fe.perturb)
+    out = run.final / label
     if skip_existing and (out / "episodes.csv").exists():
         return out
     controller, step = load_controller(cell, checkpoint)
     seeds = [seed_base + i for i in range(episodes)]
     extra = {"record_vorticity": True} if vorticity and cell.env == "viscous" else {}
-    spec = cell.spec(disturbance, **extra)
+    spec = cell.spec(disturbance, "eval" if fe.perturb is None else label, **extra)
     t0 = time.perf_counter()
     label = f"{run.path.parent.name}/{run.path.name} {out.name}"
     records, all_series = evaluate(
@@ -159,6 +179,7 @@ def final_evaluate(
         "first_seed": seed_base,
         "terminate_on_lift": terminate_on_lift,
         "checkpoint_step": step,
+        "perturb": applied_perturbations(spec),
         "wall_time": round(time.perf_counter() - t0, 3),
     }
     atomic_write_text(out / "meta.json", json.dumps(meta, indent=2) + "\n")

@@ -161,7 +161,9 @@ class RunSession:
     def finals_done(self) -> bool:
         return all(
             (
-                self.run.final / final_label(fe.disturbance, fe.terminate_on_lift) / "episodes.csv"
+                self.run.final
+                / final_label(fe.disturbance, fe.terminate_on_lift, fe.perturb)
+                / "episodes.csv"
             ).exists()
             for fe in self.cell.final_evals
         )

@@ -115,6 +115,12 @@ def population_refusal(cell: Cell) -> str | None:
         return f"engine=population trains TD3 cells, not agent={cell.agent.name} (use engine=sb3)"
     if cell.env != "wagner":
         return "engine=population's batched env is Wagner's; env=viscous trains with engine=sb3"
+    if cell.perturbations.get("train"):
+        names = ", ".join(p.name for p in cell.perturbations["train"])
+        return (
+            f"engine=population trains without perturbations, not perturb={names} "
+            "(use engine=sb3, or apply=eval)"
+        )
     t = cell.agent.params
     if list(t["train_freq"]) != [1, "episode"] or t["gradient_steps"] != -1:
         return "engine=population follows train_freq=[1, episode], gradient_steps=-1"
