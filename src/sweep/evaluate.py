@@ -2,7 +2,12 @@
 
     python -m sweep.evaluate run=<folder or glob> disturbance=smooth episodes=1000
         [checkpoint=latest|<step>] [series=3] [terminate_on_lift=false] [seed_base=2000000]
-        [torch_threads=1]
+        [torch_threads=1] [perturb=none|<name>,<name>… perturb.<name>.<key>=<value>]
+
+``perturb`` replaces the run's evaluation perturbations (``conf/perturb/``;
+docs/perturbations.md): ``perturb=none`` evaluates clean, ``perturb=sensor_noise
+perturb.sensor_noise.sigma=0.1`` with that noise; the folder is then
+``final/<disturbance>+<name>-<param><value>`` (``+clean`` for none).
 
 The writer is :func:`sweep.ledger.final.final_evaluate` (docs/run-folder.md, ``final/``).
 """
@@ -33,6 +38,22 @@ class EvaluateArgs:
     vorticity: bool = False
     seed_base: int = 2_000_000
     torch_threads: int = 1  # as a launch's runs: batched evaluation collapses on shared cores
+    perturb: str = ""  # "": the run's own; "none": clean; "a,b": those (conf/perturb)
+    perturb_params: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)
+
+    def final_perturb(self) -> dict[str, dict[str, Any]] | None:
+        """The final evaluation's ``perturb`` (None: the run's own)."""
+        if not self.perturb:
+            if self.perturb_params:
+                raise ConfigError("perturb.<name>.<key>=… needs perturb=<name>,… too")
+            return None
+        names = [] if self.perturb == "none" else [n for n in self.perturb.split(",") if n]
+        extra = sorted(set(self.perturb_params) - set(names))
+        if extra:
+            raise ConfigError(
+                f"perturb.{extra[0]}.… names a perturbation not in perturb={self.perturb}"
+            )
+        return {n: dict(self.perturb_params.get(n, {})) for n in names}
 
 
 def parse_args(argv: list[str]) -> EvaluateArgs:  # noqa: C901 (one branch per key type)
@@ -40,7 +61,15 @@ def parse_args(argv: list[str]) -> EvaluateArgs:  # noqa: C901 (one branch per k
     values: dict[str, Any] = {}
     for arg in argv:
         key, sep, value = arg.partition("=")
-        if not sep or key not in fields:
+        if sep and key.startswith("perturb.") and key.count(".") == 2:
+            import yaml  # noqa: PLC0415
+
+            _, name, param = key.split(".")
+            values.setdefault("perturb_params", {}).setdefault(name, {})[param] = yaml.safe_load(
+                value
+            )
+            continue
+        if not sep or key not in fields or key == "perturb_params":
             raise ConfigError(
                 f"bad argument {arg!r}; expected key=value with key in: " + ", ".join(fields)
             )
@@ -91,10 +120,11 @@ def main(argv: list[str] | None = None) -> int:
                     series=args.series,
                     terminate_on_lift=args.terminate_on_lift,
                     vorticity=args.vorticity,
+                    perturb=args.final_perturb(),
                 )
-                cell = run_cell_of(folder, (dist,))
+                cell = run_cell_of(folder, (dist,), (fe,))
                 out = final_evaluate(cell, fe, args.checkpoint, seed_base=args.seed_base)
-            print(f"wrote {out}/episodes.csv ({args.episodes} episodes on {dist})")
+            print(f"wrote {out}/episodes.csv ({args.episodes} episodes on {out.name})")
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

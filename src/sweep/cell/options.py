@@ -165,7 +165,8 @@ def resolve_spec(spec: Mapping[str, Any]) -> dict[str, Any]:
     may be option names, with both built: what the evaluation layer takes."""
     out = dict(spec)
     env, fidelity = out.get("env", "wagner"), out.get("fidelity", "paper")
-    kw = {k: v for k, v in out.items() if k not in ("env", "memory", "disturbance", "obs")}
+    skip = ("env", "memory", "disturbance", "obs", "perturb")
+    kw = {k: v for k, v in out.items() if k not in skip}
     kw.pop("fidelity", None)
     forcing = kw.pop("forcing", None)
     dist, obs = build_parts(env, out.get("disturbance"), out.get("obs"), fidelity, forcing, **kw)
@@ -181,13 +182,14 @@ def make_env(
     obs: Any = None,
     fidelity: str = "paper",
     forcing: str | None = None,
+    perturb: Any = (),
     **kwargs: Any,
 ):
     """:func:`sweep.envs.make_env` with option names allowed (``disturbance="smooth"``)."""
     from sweep.envs import make_env as make_from_objects  # noqa: PLC0415
 
     dist, obs_set = build_parts(env, disturbance, obs, fidelity, forcing, **kwargs)
-    return make_from_objects(env, memory, dist, obs_set, fidelity, forcing, **kwargs)
+    return make_from_objects(env, memory, dist, obs_set, fidelity, forcing, perturb, **kwargs)
 
 
 def make_disturbance(
