@@ -10,6 +10,9 @@ cell). Exits 0 on partial or no data.
 finished run folders' compact files (no models, checkpoints or buffers) into ``DEST``
 (``results/runs`` in the repository), from which the same figures are drawn:
 :mod:`analysis.publish`.
+
+``python -m analysis robustness --runs DIR --out DIR``: return against the evaluation
+sensor-noise σ, trained clean and trained noisy (:mod:`analysis.robustness`).
 """
 
 from __future__ import annotations
@@ -30,6 +33,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["publish"]:
         return publish_main(argv[1:])
+    if argv[:1] == ["robustness"]:
+        from .robustness import main as robustness_main
+
+        return robustness_main(argv[1:])
     parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
