@@ -54,7 +54,8 @@ def _eval_sigma(applied: list[dict[str, Any]]) -> float | None:
 
 def load_robustness(runs_dir: str | Path) -> pd.DataFrame:
     """One row per final-evaluation episode of the finished runs: :data:`GROUP`, ``seed``,
-    ``episode_seed``, ``return`` (episodes evaluated twice at one σ counted once)."""
+        ``episode_seed``, ``return`` (episodes evaluated twice at one σ counted once; baselines,
+    which train on nothing, are ``trained = "baseline"``)."""
     frames = []
     for run in find_runs(runs_dir):
         if not run.complete:
@@ -64,6 +65,9 @@ def load_robustness(runs_dir: str | Path) -> pd.DataFrame:
         except (OSError, yaml.YAMLError):
             continue
         trained, trained_sigma = _train_label(config.get("perturb") or {})
+        agent = config.get("agent") or {}
+        if not agent.get("trained", bool(run.cell.get("total_steps"))):
+            trained, trained_sigma = "baseline", 0.0  # a baseline trains on nothing
         for meta_path in sorted((run.path / "final").glob("*/meta.json")):
             try:
                 meta = json.loads(meta_path.read_text())
@@ -95,7 +99,9 @@ def load_robustness(runs_dir: str | Path) -> pd.DataFrame:
     if not frames:
         return pd.DataFrame(columns=[*GROUP, "seed", "run", "episode_seed", "return"])
     df = pd.concat(frames, ignore_index=True)
-    return df.drop_duplicates(["run", "eval_disturbance", "eval_sigma", "episode_seed"])
+    # one episode once: a run's own final evaluation may repeat one at a listed σ, and a
+    # baseline launched under two names evaluates the same episodes twice
+    return df.drop_duplicates([*GROUP, "seed", "episode_seed"], ignore_index=True)
 
 
 def robustness_table(df: pd.DataFrame) -> pd.DataFrame:
@@ -131,13 +137,17 @@ def plot_robustness(table: pd.DataFrame, disturbance: str | None = None, ax=None
     for (agent, obs, memory, trained, tsigma), line in t.groupby(keys, sort=True):
         line = line.sort_values("eval_sigma")
         color = colors.get(str(agent), (0.4, 0.4, 0.4))
-        style = "-" if trained == "clean" else "--"
-        label = f"{agent} ({obs}, m={memory}), trained {trained}"
+        style = "--" if tsigma > 0 or trained not in ("clean", "baseline") else "-"
+        label = f"{agent} ({obs}, m={memory})" + (
+            "" if trained == "baseline" else f", trained {trained}"
+        )
         x = line["eval_sigma"].to_numpy(float)
         ax.plot(x, line["median"], style, marker="o", color=color, label=label)
         ax.fill_between(x, line["q25"], line["q75"], color=color, alpha=0.15, lw=0)
         if trained != "clean" and tsigma > 0:
             ax.axvline(float(tsigma), color=color, lw=0.6, ls=":")
+    if len(t) and float(t["q25"].min()) < -1000:  # a diverging policy (smoke scale): symlog
+        ax.set_yscale("symlog", linthresh=100.0)
     ax.set_xlabel(r"evaluation sensor noise $\sigma$ (fraction of $s_L$)")
     ax.set_ylabel("return (median, quartiles)")
     if disturbance:

@@ -22,6 +22,7 @@ GROUP_ORDER = (
     "env",
     "disturbance",
     "obs",
+    "perturb",
     "agent",
     "scale",
     "engine",
@@ -39,6 +40,11 @@ EXAMPLES = (
         "ten seeds of a cell, one per core",
         "python -m sweep.launch -m obs=full_wake memory=2 disturbance=smooth seed=0-9 "
         "launcher=joblib",
+    ),
+    (
+        "sensor noise in training and evaluation (docs/perturbations.md)",
+        "python -m sweep.launch +perturb=[sensor_noise] perturb.sensor_noise.sigma=0.05 "
+        "name=noisy",
     ),
     (
         "the viscous baselines at smoke scale, into another runs folder",
@@ -115,6 +121,8 @@ def help_text() -> str:
         opts = [o + ("*" if defaults.get(group) == o else "") for o in options(group)]
         if group == "disturbance":
             opts.append("(default: the env's own)")
+        if group == "perturb":
+            opts.append("(none by default; a list: +perturb=[sensor_noise,actuator_lag])")
         lines.append(_wrap(f"{group:<12} " + ", ".join(opts), "  "))
     lines += ["", "Root keys (key=value, default in brackets):"]
     lines += [_wrap(f"{k:<16} [{v}]", "  ") for k, v in root_keys()]

@@ -47,6 +47,23 @@ def write_tree(root):
             for label, applied in metas.items():
                 meta = {"eval_disturbance": "smooth", "perturb": applied}
                 (d / "final" / label / "meta.json").write_text(json.dumps(meta))
+    # a baseline launched with noise trained on nothing: "baseline", whatever its perturb
+    label = "smooth+sensor_noise-sigma0.1"
+    d = write_run(
+        root,
+        "noisy",
+        "wagner",
+        "smooth",
+        "pressure",
+        2,
+        "lqg",
+        0,
+        finals={label: (episodes([150.0] * 5), None, None)},
+    )
+    noisy = {"sensor_noise": {"apply": "both", "sigma": 0.1}}
+    (d / "config.yaml").write_text(yaml.safe_dump({"agent": {"name": "lqg"}, "perturb": noisy}))
+    meta = {"eval_disturbance": "smooth", "perturb": [_noise(0.1)]}
+    (d / "final" / label / "meta.json").write_text(json.dumps(meta))
     # an unfinished run is left out
     d = write_run(root, "clean", "wagner", "smooth", "pressure", 2, "td3", 9, finals=finals)
     (d / "status.json").write_text(json.dumps({"state": "running"}))
@@ -56,7 +73,9 @@ def test_table_has_the_median_return_per_training_and_evaluation_sigma(tmp_path)
     write_tree(tmp_path)
     df = load_robustness(tmp_path)
     assert set(df["seed"]) == {0, 1} and set(df["eval_sigma"]) == set(SIGMAS)  # no lag rows
-    table = robustness_table(df)
+    lqg = robustness_table(df[df["agent"] == "lqg"])
+    assert lqg[["trained", "eval_sigma", "median"]].values.tolist() == [["baseline", 0.1, 150.0]]
+    table = robustness_table(df[df["agent"] == "td3"])
     assert set(table["trained"]) == {"clean", "noise σ=0.1"}
     assert (table["episodes"] == 10).all() and (table["seeds"] == 2).all()
     for row in table.itertuples():
@@ -75,11 +94,11 @@ def test_figure_draws_one_line_per_training_and_the_cli_writes_it(tmp_path):
     table = robustness_table(load_robustness(tmp_path / "runs"))
     ax = plot_robustness(table, "smooth")
     lines = {ln.get_label(): ln for ln in ax.get_lines() if not ln.get_label().startswith("_")}
-    assert len(lines) == 2
+    assert len(lines) == 3 and "lqg (pressure, m=2)" in lines
     clean = next(ln for k, ln in lines.items() if k.endswith("trained clean"))
     np.testing.assert_allclose(clean.get_xdata(), SIGMAS)
     np.testing.assert_allclose(clean.get_ydata(), [expected(0, s, 0, 0) + 0.7 for s in SIGMAS])
     assert next(ln for k, ln in lines.items() if "σ=0.1" in k).get_linestyle() == "--"
     assert main(["--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "fig")]) == 0
     assert (tmp_path / "fig" / "robustness.png").stat().st_size > 10_000
-    assert len((tmp_path / "fig" / "robustness.csv").read_text().splitlines()) == 7
+    assert len((tmp_path / "fig" / "robustness.csv").read_text().splitlines()) == 8

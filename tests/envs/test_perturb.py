@@ -157,3 +157,17 @@ def test_no_control_is_untouched_by_sensors_and_actuators():
     clean, _ = evaluate(none, spec, range(3))
     perturbed, _ = evaluate(none, {**spec, "perturb": PERTURBED}, range(3))
     assert [r["return"] for r in perturbed] == [r["return"] for r in clean]
+
+
+def test_a_perturbed_viscous_spec_leaves_the_batched_torch_path(monkeypatch):
+    """The batched viscous evaluator has no perturbations: such a spec runs through the
+    gymnasium path (which applies them); without perturbations nothing changes."""
+    from sweep.evaluation import rollouts, viscous
+
+    calls = []
+    monkeypatch.setattr(rollouts, "evaluate_sequential", lambda c, s, *a, **k: calls.append("seq"))
+    monkeypatch.setattr(viscous, "evaluate_viscous_batched", lambda *a, **k: calls.append("batch"))
+    spec = {"env": "viscous", "backend": "torch"}
+    rollouts.evaluate(make_controller("none"), {**spec, "perturb": (SensorNoise(),)}, [0])
+    rollouts.evaluate(make_controller("none"), spec, [0])
+    assert calls == ["seq", "batch"]
