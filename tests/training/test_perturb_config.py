@@ -124,3 +124,15 @@ def test_identity_refuses_a_relaunch_whose_perturbation_changed(tmp_path, monkey
         with pytest.raises(ConfigError, match="holds a run with other training settings") as err:
             preflight([*base, *other], CONF_DIR)
         assert needle in str(err.value), str(err.value)
+
+
+def test_population_trains_a_cell_perturbed_in_evaluation_only(tmp_path):
+    from sweep.engines.population.collect import WagnerMembers
+
+    cell = compose_cell(
+        load("+perturb=[sensor_noise]", "perturb.sensor_noise.apply=eval", f"runs_dir={tmp_path}")
+    )
+    assert population_refusal(cell) is None
+    assert cell.perturbations["train"] == () and len(cell.perturbations["eval"]) == 1
+    # the population's training env is built from the training phase's spec: unperturbed
+    assert WagnerMembers([cell.spec(perturb="train", terminate_on_lift=True)]).P == 1

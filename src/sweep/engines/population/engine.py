@@ -238,7 +238,7 @@ def _train(  # noqa: C901 (one lockstep loop)
     P = len(cells)
     s0 = td3_settings(cells[0])
     template = sb3_model(cells[0])
-    envs = WagnerMembers([c.spec(terminate_on_lift=True) for c in cells])
+    envs = WagnerMembers([c.spec(perturb="train", terminate_on_lift=True) for c in cells])
     learner = PopulationTD3(P, envs.obs_dim, 1, s0, device=device, precision=eng.precision)
     capacity = min(
         int(cells[0].agent.params["buffer_size"]), max(c.budget.total_steps for c in cells)
