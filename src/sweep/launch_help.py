@@ -43,8 +43,7 @@ EXAMPLES = (
     ),
     (
         "sensor noise in training and evaluation (docs/perturbations.md)",
-        "python -m sweep.launch +perturb=[sensor_noise] perturb.sensor_noise.sigma=0.05 "
-        "name=noisy",
+        "python -m sweep.launch +perturb=[sensor_noise] perturb.sensor_noise.sigma=0.05 name=noisy",
     ),
     (
         "the viscous baselines at smoke scale, into another runs folder",
