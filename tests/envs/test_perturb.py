@@ -171,3 +171,25 @@ def test_a_perturbed_viscous_spec_leaves_the_batched_torch_path(monkeypatch):
     rollouts.evaluate(make_controller("none"), {**spec, "perturb": (SensorNoise(),)}, [0])
     rollouts.evaluate(make_controller("none"), spec, [0])
     assert calls == ["seq", "batch"]
+
+
+def test_an_unseeded_training_reset_replays_from_the_env_generator():
+    """A resume puts the env generator back as it was before the in-flight episode's reset
+    (sweep.engines.sb3.state.EpisodeStart): the noise key comes from that generator, so the
+    replayed episode gets the same disturbance and the same noise."""
+    from sweep.engines.sb3.state import EpisodeStart
+
+    env = EpisodeStart(make_env(**ENV, perturb=(SensorNoise(sigma=0.1),)))
+    env.reset(seed=5)
+    env.reset()  # a training episode: no seed
+    first = [env.step(np.array([0.3]))[0] for _ in range(20)]
+    state = env.start["rng"]
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = state
+    env.unwrapped._np_random = rng
+    env.reset()
+    again = [env.step(np.array([0.3]))[0] for _ in range(20)]
+    np.testing.assert_array_equal(first, again)
+    env.reset()  # the next training episode draws other noise
+    other = [env.step(np.array([0.3]))[0] for _ in range(20)]
+    assert not np.allclose(first, other)
