@@ -17,6 +17,9 @@ on their final evaluations (per-seed medians, Mann–Whitney, bootstrap CI):
 
 ``python -m analysis claims --runs results/runs [--write README.md]`` prints (or rewrites in
 the README) the paper's claims against the finished runs: :mod:`analysis.claims`.
+
+``python -m analysis robustness --runs DIR --out DIR``: return against the evaluation
+sensor-noise σ, trained clean and trained noisy (:mod:`analysis.robustness`).
 """
 
 from __future__ import annotations
@@ -43,6 +46,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return compare_main(argv[1:])
     if argv[:1] == ["claims"]:
         return claims_main(argv[1:])
+    if argv[:1] == ["robustness"]:
+        from .robustness import main as robustness_main
+
+        return robustness_main(argv[1:])
     parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")

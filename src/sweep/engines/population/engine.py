@@ -115,6 +115,12 @@ def population_refusal(cell: Cell) -> str | None:
         return f"engine=population trains TD3 cells, not agent={cell.agent.name} (use engine=sb3)"
     if cell.env != "wagner":
         return "engine=population's batched env is Wagner's; env=viscous trains with engine=sb3"
+    if cell.perturbations.get("train"):
+        names = ", ".join(p.name for p in cell.perturbations["train"])
+        return (
+            f"engine=population trains without perturbations, not perturb={names} "
+            "(use engine=sb3, or apply=eval)"
+        )
     t = cell.agent.params
     if list(t["train_freq"]) != [1, "episode"] or t["gradient_steps"] != -1:
         return "engine=population follows train_freq=[1, episode], gradient_steps=-1"
@@ -232,7 +238,7 @@ def _train(  # noqa: C901 (one lockstep loop)
     P = len(cells)
     s0 = td3_settings(cells[0])
     template = sb3_model(cells[0])
-    envs = WagnerMembers([c.spec(terminate_on_lift=True) for c in cells])
+    envs = WagnerMembers([c.spec(perturb="train", terminate_on_lift=True) for c in cells])
     learner = PopulationTD3(P, envs.obs_dim, 1, s0, device=device, precision=eng.precision)
     capacity = min(
         int(cells[0].agent.params["buffer_size"]), max(c.budget.total_steps for c in cells)
