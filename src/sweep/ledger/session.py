@@ -31,7 +31,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from sweep.cell.compose import Cell
-from sweep.ledger import checkpoint, faults, identity
+from sweep.ledger import checkpoint, faults, host, identity
 from sweep.ledger.final import final_evaluate, final_label
 from sweep.ledger.lock import RunLock
 from sweep.ledger.rundir import (
@@ -134,6 +134,7 @@ class RunSession:
         self.pending: list[dict] = []  # training-episode rows not yet on disk
         self.previous: int | None = None  # the last committed checkpoint step
         self.eval_step: int | None = None  # the last evaluated step
+        self.host_recorded = False  # this launch's host is in status.json
 
     # -- lock and identity ---------------------------------------------------------------
     def __enter__(self) -> RunSession:
@@ -217,6 +218,7 @@ class RunSession:
         return found
 
     def started(self, step: int) -> None:
+        self.host_recorded = True
         self.status = self.run.write_status(
             state="running",
             phase="training",
@@ -228,6 +230,7 @@ class RunSession:
             launches=int(self.status.get("launches", 0)) + 1,
             pid=os.getpid(),
             launched_unix=time.time(),
+            **host.launch_fields(self.status),
             **({"engine": self.engine} if self.engine is not None else {}),
         )
 
@@ -318,6 +321,9 @@ class RunSession:
 
     def finals(self) -> None:
         """Every final evaluation not yet on disk, then status ``done`` and storage."""
+        if not self.host_recorded and not self.finals_done():  # a launch for the finals only
+            self.host_recorded = True
+            self.status = self.run.write_status(**host.launch_fields(self.status))
         for fe in self.cell.final_evals:
             final_evaluate(self.cell, fe, skip_existing=True)
         if self.status.get("state") != "done":
