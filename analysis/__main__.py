@@ -10,6 +10,9 @@ cell). Exits 0 on partial or no data.
 finished run folders' compact files (no models, checkpoints or buffers) into ``DEST``
 (``results/runs`` in the repository), from which the same figures are drawn:
 :mod:`analysis.publish`.
+
+``python -m analysis costs --runs DIR [--format md]`` prints what the runs cost, per host,
+experiment and scale, from their own ``status.json``: :mod:`analysis.costs`.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
+from .costs import main as costs_main
 from .figures import make_all, needed_with
 from .load import find_runs, load_all
 from .publish import main as publish_main
@@ -30,6 +34,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["publish"]:
         return publish_main(argv[1:])
+    if argv[:1] == ["costs"]:
+        return costs_main(argv[1:])
     parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
