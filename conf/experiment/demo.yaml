@@ -3,7 +3,8 @@
 # smooth disturbances), TD3 with the paper's settings and nets, two seeds × 12 000 steps
 # (random actions for the first 2 000, a checkpoint evaluation every 2 000), then 200 smooth
 # and 100 impulsive final episodes per seed. Long enough to match or beat the paper's LQG on
-# smooth episodes; about 5 minutes on two cores (one seed per core).
+# smooth episodes; one seed per core (its cost on your host: python -m analysis costs
+# --runs runs/demo).
 # Baselines reuse it: `experiment=demo -m agent=none,lqg obs=no_wake seed=0`.
 defaults:
   - override /env: wagner

@@ -1,4 +1,4 @@
-# A ten-seed Wagner cell in 1–2.5 hours on two cores (README: Compute budget).
+# What a run costs on your host: python -m analysis costs --runs runs (README: Compute budget).
 # The numbers are per env: env.budget.quick.
 name: quick
 eval_every: ${env.budget.quick.eval_every}

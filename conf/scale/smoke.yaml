@@ -1,4 +1,5 @@
-# Seconds to a couple of minutes per run: for tests and the demo.
+# For tests and the demo: the plumbing of every run at the smallest budget (its cost on your
+# host: python -m analysis costs --runs runs).
 # The numbers are per env: env.budget.smoke.
 name: smoke
 # TD3's actor and critics with 64-64 hidden layers instead of the agent's 400-300
