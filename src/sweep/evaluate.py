@@ -72,8 +72,12 @@ def parse_args(argv: list[str]) -> EvaluateArgs:  # noqa: C901 (one branch per k
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if "--help" in argv or "-h" in argv:
+        print((__doc__ or "").replace("``", "").strip())
+        return 0
     try:
-        args = parse_args(sys.argv[1:] if argv is None else argv)
+        args = parse_args(argv)
         import torch  # noqa: PLC0415 (after the arguments: a typo fails fast)
 
         torch.set_num_threads(args.torch_threads)
