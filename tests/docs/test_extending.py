@@ -134,11 +134,15 @@ def test_the_policy_snippet_plays_a_saved_model_as_the_final_evaluation_does(tmp
 
 @pytest.mark.slow  # a TD3 smoke launch
 def test_the_policy_snippet_gives_the_runs_recorded_final_return(tmp_path):
+    """A launched run's model.zip and config.yaml. 200 steps, all before learning_starts:
+    a policy trained further diverges without lift termination, and its returns (≈ −2e5)
+    then differ between the batched final evaluation and one gymnasium episode in the last
+    digits that round-off grows."""
     from sweep import launch
 
     finals = "final_evals=[{disturbance: smooth, episodes: 2}]"
     launch.cli(
-        ["obs=full_wake", "memory=2", "scale=smoke", "total_steps=400", "scale.eval_every=200",
+        ["obs=full_wake", "memory=2", "scale=smoke", "total_steps=200", "scale.eval_every=100",
          "progress=off", "seed=0", finals, f"runs_dir={tmp_path}"]
     )  # fmt: skip
     (run,) = tmp_path.glob("*/*/seed_0")
