@@ -134,10 +134,8 @@ def test_the_policy_snippet_plays_a_saved_model_as_the_final_evaluation_does(tmp
 
 @pytest.mark.slow  # a TD3 smoke launch
 def test_the_policy_snippet_gives_the_runs_recorded_final_return(tmp_path):
-    """A launched run's model.zip and config.yaml. 200 steps, all before learning_starts:
-    a policy trained further diverges without lift termination, and its returns (≈ −2e5)
-    then differ between the batched final evaluation and one gymnasium episode in the last
-    digits that round-off grows."""
+    """A launched run's model.zip, config.yaml and recorded final episodes (200 steps, all
+    before learning_starts)."""
     from sweep import launch
 
     finals = "final_evals=[{disturbance: smooth, episodes: 2}]"
@@ -150,7 +148,9 @@ def test_the_policy_snippet_gives_the_runs_recorded_final_return(tmp_path):
     recorded = pd.read_csv(run / "final" / "smooth" / "episodes.csv")
     assert recorded["episode_seed"][0] == 2_000_000
     got = _first_episode_return(blocks()["load-policy"], run)
-    assert got == pytest.approx(recorded["return"][0], rel=1e-9)
+    # the final evaluation ran its 2 episodes as one batch: other matmul kernels, so the
+    # diverging untrained episode (return ≈ −1.2e5) agrees to ≈ 1e-7, not to the last bit
+    assert got == pytest.approx(recorded["return"][0], rel=1e-6)
 
 
 def test_the_comparison_snippet_compares_per_seed_medians(tmp_path, capsys):
