@@ -20,6 +20,8 @@ the README) the paper's claims against the finished runs: :mod:`analysis.claims`
 
 ``python -m analysis robustness --runs DIR --out DIR``: return against the evaluation
 sensor-noise σ, trained clean and trained noisy (:mod:`analysis.robustness`).
+``python -m analysis costs --runs DIR [--format md]`` prints what the runs cost, per host,
+experiment and scale, from their own ``status.json``: :mod:`analysis.costs`.
 """
 
 from __future__ import annotations
@@ -27,29 +29,38 @@ from __future__ import annotations
 import argparse
 import sys
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from .claims import main as claims_main
 from .compare import main as compare_main
+from .costs import main as costs_main
 from .figures import make_all, needed_with
 from .load import find_runs, load_all
 from .publish import main as publish_main
 from .report import report
 
 
+def _robustness() -> Callable[[list[str]], int]:
+    from .robustness import main as robustness_main  # noqa: PLC0415 (draws only on request)
+
+    return robustness_main
+
+
+#: ``python -m analysis <name> …``: the subcommands, each its module's ``main``
+SUBCOMMANDS: dict[str, Callable[[], Callable[[list[str]], int]]] = {
+    "publish": lambda: publish_main,
+    "compare": lambda: compare_main,
+    "claims": lambda: claims_main,
+    "costs": lambda: costs_main,
+    "robustness": _robustness,
+}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ["publish"]:
-        return publish_main(argv[1:])
-    if argv[:1] == ["compare"]:
-        return compare_main(argv[1:])
-    if argv[:1] == ["claims"]:
-        return claims_main(argv[1:])
-    if argv[:1] == ["robustness"]:
-        from .robustness import main as robustness_main
-
-        return robustness_main(argv[1:])
+    if argv[:1] and argv[0] in SUBCOMMANDS:
+        return SUBCOMMANDS[argv[0]]()(argv[1:])
     parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
     parser.add_argument("--runs", type=Path, default=Path("runs"), help="run folders (searched)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
