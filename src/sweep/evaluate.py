@@ -5,6 +5,14 @@
         [torch_threads=1]
 
 The writer is :func:`sweep.ledger.final.final_evaluate` (docs/run-folder.md, ``final/``).
+
+    python -m sweep.evaluate transfer experiment=wagner_transfer source=<runs folder>
+        [runs_dir=runs] [name=…] [disturbances=smooth,impulsive] [baselines=none,lqg]
+        [episodes=…] [series=…] [seed_base=…] [torch_threads=1]
+
+evaluates every finished policy below ``source`` and the baselines on every disturbance of
+``conf/transfer/<experiment>.yaml`` into ``<runs_dir>/<name>/``
+(:mod:`sweep.ledger.transfer`, docs/studies.md).
 """
 
 from __future__ import annotations
@@ -71,9 +79,96 @@ def parse_args(argv: list[str]) -> EvaluateArgs:  # noqa: C901 (one branch per k
     return args
 
 
-def main(argv: list[str] | None = None) -> int:
+TRANSFER_KEYS = (
+    "experiment", "source", "runs_dir", "name", "disturbances", "baselines", "episodes",
+    "series", "seed_base", "torch_threads",
+)  # fmt: skip
+
+
+def _names(value: str) -> list[str]:
+    """``a,b`` or ``[a,b]`` → ``["a", "b"]``."""
+    return [v.strip() for v in value.strip().strip("[]").split(",") if v.strip()]
+
+
+def parse_transfer(argv: list[str]) -> tuple[dict[str, str], dict[str, int]]:
+    """(the string arguments, the integer ones) of ``transfer key=value …``."""
+    from sweep.ledger.transfer import experiments  # noqa: PLC0415
+
+    args: dict[str, str] = {}
+    for arg in argv:
+        key, sep, value = arg.partition("=")
+        if not sep or key not in TRANSFER_KEYS:
+            raise ConfigError(
+                f"bad argument {arg!r}; expected key=value with key in: " + ", ".join(TRANSFER_KEYS)
+            )
+        args[key] = value
+    if "experiment" not in args or "source" not in args:
+        raise ConfigError(
+            "experiment=<name> and source=<runs folder> are required; experiments: "
+            + ", ".join(experiments())
+        )
+    ints = {}
+    for key in ("episodes", "series", "seed_base", "torch_threads"):
+        if key in args:
+            value = args.pop(key)
+            try:
+                ints[key] = int(value)
+            except ValueError:
+                raise ConfigError(f"{key}={value} is not allowed; allowed: an integer") from None
+    if ints.get("torch_threads", 1) < 1:
+        raise ConfigError(
+            f"torch_threads={ints['torch_threads']} is not allowed; allowed: an integer ≥ 1"
+        )
+    return args, ints
+
+
+def transfer_main(argv: list[str]) -> int:
+    """``python -m sweep.evaluate transfer …`` (module docstring)."""
+    from sweep.ledger.transfer import load_plan, run_transfer  # noqa: PLC0415
+
     try:
-        args = parse_args(sys.argv[1:] if argv is None else argv)
+        args, ints = parse_transfer(argv)
+        plan = load_plan(
+            args["experiment"],
+            name=args.get("name"),
+            episodes=ints.get("episodes"),
+            series=ints.get("series"),
+            seed_base=ints.get("seed_base"),
+            disturbances=_names(args["disturbances"]) if "disturbances" in args else None,
+            baselines=_names(args["baselines"]) if "baselines" in args else None,
+        )
+        source = Path(args["source"])
+        if not source.is_dir():
+            raise ConfigError(f"source={source} is not a folder")
+        runs_dir = Path(args.get("runs_dir", "runs"))
+        import torch  # noqa: PLC0415 (after the arguments: a typo fails fast)
+
+        torch.set_num_threads(ints.get("torch_threads", 1))
+        study = runs_dir / plan.name
+        study.mkdir(parents=True, exist_ok=True)
+        with RunLock(study):  # one writer per study
+            tally, left = run_transfer(plan, source, runs_dir)
+        for line in left:
+            print(f"left out: {line}")
+        print(
+            f"{study}: wrote {len(tally.written)} tables, skipped {len(tally.skipped)} "
+            f"complete ones ({len(plan.disturbances)} disturbances)"
+        )
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except LockHeld as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 3
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["transfer"]:
+        return transfer_main(argv[1:])
+    try:
+        args = parse_args(argv)
         import torch  # noqa: PLC0415 (after the arguments: a typo fails fast)
 
         torch.set_num_threads(args.torch_threads)

@@ -117,18 +117,33 @@ def final_evaluate(
     """Evaluate one run folder on one final evaluation (episode seeds from ``seed_base``,
     default the cell's ``final_seed_base``); returns its folder ``final/<label>``."""
     run = RunDir(cell.folder)
-    disturbance, episodes, series = fe.disturbance, fe.episodes, fe.series
-    terminate_on_lift, vorticity = fe.terminate_on_lift, fe.vorticity
     seed_base = cell.budget.final_seed_base if seed_base is None else seed_base
-    out = run.final / final_label(disturbance, terminate_on_lift)
+    out = run.final / final_label(fe.disturbance, fe.terminate_on_lift)
     if skip_existing and (out / "episodes.csv").exists():
         return out
     controller, step = load_controller(cell, checkpoint)
+    label = f"{run.path.parent.name}/{run.path.name} {out.name}"
+    return write_evaluation(out, cell, controller, step, fe, seed_base, label)
+
+
+def write_evaluation(
+    out: Path,
+    cell: Cell,
+    controller: Any,
+    step: int | None,
+    fe: FinalEvalConf,
+    seed_base: int,
+    label: str,
+) -> Path:
+    """Evaluate ``controller`` on ``cell``'s env with ``fe``'s disturbance at the episode
+    seeds seed_base + i and write ``out/episodes.csv``, ``series.csv`` and, last,
+    ``meta.json`` (each atomically: a folder with ``meta.json`` is complete)."""
+    disturbance, episodes, series = fe.disturbance, fe.episodes, fe.series
+    terminate_on_lift, vorticity = fe.terminate_on_lift, fe.vorticity
     seeds = [seed_base + i for i in range(episodes)]
     extra = {"record_vorticity": True} if vorticity and cell.env == "viscous" else {}
     spec = cell.spec(disturbance, **extra)
     t0 = time.perf_counter()
-    label = f"{run.path.parent.name}/{run.path.name} {out.name}"
     records, all_series = evaluate(
         controller, spec, seeds, terminate_on_lift, series, progress=progress_logger(label)
     )
