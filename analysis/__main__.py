@@ -20,9 +20,11 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
+from . import sensors, transfer
 from .figures import make_all, needed_with
 from .load import find_runs, load_all
 from .publish import main as publish_main
+from .registry import Output
 from .report import report
 
 
@@ -90,6 +92,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         for run in data.incomplete:
             print(f"  {run.describe()}")
     results = make_all(data, args.out, formats, names=names)
+    studies = Output(args.out, formats)  # docs/studies.md: the transfer matrix, sensor layouts
+    results += transfer.make_all(args.runs, studies, names) + sensors.make_all(data, studies, names)
 
     print("\n".join(report(results, args.runs, args.out, args.verbose)))
     return 0

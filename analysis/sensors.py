@@ -1,0 +1,207 @@
+"""The sensor-placement study (docs/studies.md, ``experiment=wagner_sensors``): the return of
+the agents of each pressure layout, with the LQG controller and the full-wake agent of the
+same study as references.
+
+A layout is read from each run's ``config.yaml`` (``obs.sensors``, chord positions
+x̂ ∈ (−½, ½)); the name ``pressure_c25_c75`` (percent chord) stands in where that file says
+nothing. The figure has one panel per evaluation disturbance: a box per layout over every
+final-evaluation episode of its seeds (whiskers at min and max), layouts ordered by the
+number of sensors, then their positions; dashed lines mark the medians of the references.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import plots
+from .load import RunData
+from .registry import Output, save
+from .style import BLUE, RED, TEXT_WIDTH, VIOLET, disturbance_label
+
+NAME = "wagner_sensors"
+EVALUATED = ("smooth", "impulsive")
+_PERCENT = re.compile(r"^pressure((?:_c\d+)+)$")
+
+
+def sensors_of(run: str | Path, obs: str) -> tuple[float, ...] | None:
+    """The chord positions of a run's pressure sensors (None: no pressure layout)."""
+    try:
+        import yaml
+
+        doc = yaml.safe_load((Path(run) / "config.yaml").read_text()) or {}
+        found = (doc.get("obs") or {}).get("sensors")
+        if found:
+            return tuple(float(x) for x in found)
+    except Exception as err:  # a damaged config.yaml: the name is the fallback
+        warnings.warn(f"{run}/config.yaml: {err}", stacklevel=2)
+    m = _PERCENT.match(obs)
+    if m:
+        return tuple(int(p) / 100 - 0.5 for p in m[1].split("_c")[1:])
+    return None
+
+
+def layout_label(sensors: Sequence[float]) -> str:
+    """'50, 75 %': the sensors' positions in percent chord from the leading edge."""
+    return ", ".join(f"{(x + 0.5) * 100:g}" for x in sensors) + " %"
+
+
+def layout_episodes(data: RunData, name: str = NAME) -> pd.DataFrame:
+    """The final-evaluation episodes of the pressure-layout agents of experiment ``name``,
+    with ``sensors`` (tuple), ``n_sensors`` and ``layout`` (label) columns."""
+    ep = data.episodes
+    ep = ep[(ep["name"] == name) & (ep["agent"] == "td3")] if not ep.empty else ep
+    if ep.empty:
+        return ep.assign(sensors=[], n_sensors=[], layout=[])
+    runs = ep[["run", "obs"]].drop_duplicates()
+    found = {r.run: sensors_of(r.run, str(r.obs)) for r in runs.itertuples()}
+    ep = ep[ep["run"].map(lambda r: found[r] is not None)].copy()
+    ep["sensors"] = ep["run"].map(found)
+    ep["n_sensors"] = ep["sensors"].map(len)
+    ep["layout"] = ep["sensors"].map(layout_label)
+    return ep
+
+
+def references(data: RunData, name: str = NAME) -> dict[str, pd.DataFrame]:
+    """The reference rows of experiment ``name``: ``LQG`` (agent lqg; those of
+    ``wagner_baselines`` when ``name`` has none) and ``full wake`` (the TD3 full-wake agent)."""
+    ep = data.episodes
+    if ep.empty:
+        return {}
+    lqg = ep[(ep["name"] == name) & (ep["agent"] == "lqg")]
+    if lqg.empty:
+        lqg = ep[(ep["name"] == "wagner_baselines") & (ep["agent"] == "lqg")]
+    full = ep[(ep["name"] == name) & (ep["agent"] == "td3") & (ep["obs"] == "full_wake")]
+    return {k: v for k, v in (("LQG", lqg), ("full wake", full)) if not v.empty}
+
+
+def order(episodes: pd.DataFrame) -> list[tuple[float, ...]]:
+    """The layouts present, by number of sensors, then positions."""
+    return sorted(set(episodes["sensors"]), key=lambda s: (len(s), s))
+
+
+def table(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per layout (and reference) and evaluation disturbance: ``sensors``, ``seeds``,
+    ``episodes``, the pooled ``median`` and quartiles of the return, and the lowest and
+    highest seed median."""
+    rows = []
+    groups = [
+        (layout_label(s), len(s), episodes[episodes["sensors"] == s]) for s in order(episodes)
+    ]
+    groups += [(label, None, df) for label, df in refs.items()]
+    for label, n, df in groups:
+        for dist, g in df.groupby("label", sort=False):
+            r = g["return"].to_numpy(float)
+            per_seed = g.groupby("run")["return"].median()
+            rows.append(
+                {
+                    "layout": label,
+                    "sensors": n,
+                    "evaluated_on": dist,
+                    "seeds": int(g["run"].nunique()),
+                    "episodes": len(r),
+                    "median": float(np.median(r)),
+                    "q25": float(np.quantile(r, 0.25)),
+                    "q75": float(np.quantile(r, 0.75)),
+                    "seed_median_min": float(per_seed.min()),
+                    "seed_median_max": float(per_seed.max()),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def draw_layouts(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame], evaluated: str, ax=None):
+    """One panel: a box per layout of the returns on ``evaluated``, reference medians as
+    dashed lines. Returns the axis."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots()
+    layouts = order(episodes)
+    samples = [
+        episodes[(episodes["sensors"] == s) & (episodes["label"] == evaluated)]["return"].to_numpy(
+            float
+        )
+        for s in layouts
+    ]
+    positions = list(range(len(layouts)))
+    colors = [
+        BLUE if len(s) == 2 else (0.0, 0.3, 0.6) if len(s) > 2 else (0.4, 0.7, 1.0) for s in layouts
+    ]
+    plots.boxplot(samples, positions, ax, colors=colors)
+    styles = {"LQG": RED, "full wake": VIOLET}
+    for label, df in refs.items():
+        r = df[df["label"] == evaluated]["return"].to_numpy(float)
+        if r.size:
+            ax.axhline(np.median(r), color=styles.get(label, "black"), linestyle="--",
+                       linewidth=1.0, label=f"{label} (median)")  # fmt: skip
+    plots.clip_low(samples, positions, ax)
+    ax.set_xticks(
+        positions, [layout_label(s) for s in layouts], rotation=45, ha="right", fontsize=7
+    )
+    ax.set_xlabel("pressure sensors (percent chord)")
+    ax.set_ylabel("return")
+    ax.set_title(f"evaluated on {disturbance_label(evaluated)}", fontsize=8)
+    if refs:
+        ax.legend(fontsize=6, loc="lower right")
+    return ax
+
+
+def draw(data: RunData, out: Output, name: str = NAME) -> list[Path]:
+    """``<name>_layouts.png|pdf`` and ``<name>_layouts.md|csv`` (nothing without layouts)."""
+    import matplotlib.pyplot as plt
+
+    from .tables import write_table
+
+    episodes = layout_episodes(data, name)
+    if episodes.empty:
+        return []
+    refs = references(data, name)
+    dists = [d for d in EVALUATED if d in set(episodes["label"])]
+    dists += [d for d in dict.fromkeys(episodes["label"]) if d not in dists]
+    fig, axes = plt.subplots(
+        1, len(dists), figsize=(TEXT_WIDTH, 3.0), layout="constrained", squeeze=False
+    )
+    for ax, d in zip(axes[0], dists, strict=True):
+        draw_layouts(episodes, refs, d, ax)
+    fig.suptitle(f"{name}: TD3, memory 2, by pressure-sensor layout", fontsize=9)
+    files = save(fig, out, f"{name}_layouts")
+    numbers = table(episodes, refs)
+    text = numbers.copy()
+    for c in ("median", "q25", "q75", "seed_median_min", "seed_median_max"):
+        text[c] = numbers[c].map(lambda v: f"{v:.1f}")
+    text["sensors"] = numbers["sensors"].map(lambda n: "-" if pd.isna(n) else str(int(n)))
+    heading = (
+        f"## {name}: return by pressure-sensor layout\n\nMedian and quartiles of the return over "
+        "every final-evaluation episode of every seed, and the range of the seeds' medians."
+    )
+    files += write_table(
+        text, numbers, out.dir, f"{name}_layouts", formats=("md", "csv"), heading=heading
+    )
+    return files
+
+
+def make_all(data: RunData, out: Output, names: Iterable[str] | None = None) -> list:
+    """A :class:`analysis.figures.Result` for every experiment name (``wagner_sensors``, or
+    the ones given) whose runs hold pressure layouts."""
+    from .figures import Result
+
+    wanted = [NAME] if names is None else list(names)
+    results = []
+    for name in wanted:
+        try:
+            files = draw(data, out, name)
+        except Exception as err:  # odd data must not stop the other figures
+            import matplotlib.pyplot as plt
+
+            plt.close("all")
+            results.append(Result("sensors", [], [f"drawing failed: {err}"], [], name))
+            continue
+        if files:
+            results.append(Result("sensors", files, [], [], name))
+    return results

@@ -1,0 +1,7 @@
+# Three pressure sensors at 25 %, 50 %, 75 % chord (x̂ = -0.25, 0, 0.25), scaled as obs=pressure:
+# a layout of the sensor-placement study (experiment=wagner_sensors, docs/studies.md).
+defaults:
+  - pressure
+name: pressure_c25_c50_c75
+envs: [wagner]
+sensors: [-0.25, 0.0, 0.25]

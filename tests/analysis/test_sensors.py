@@ -1,0 +1,118 @@
+"""The sensor-placement figure and table (:mod:`analysis.sensors`) on synthetic run folders
+of ``experiment=wagner_sensors``: the layouts read from config.yaml (or the obs name), in
+order of sensor count, their medians those of the rows, the references drawn."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from analysis import sensors
+from analysis.__main__ import main as analysis_main
+from analysis.load import load_all
+from analysis.registry import Output
+from tests.analysis.fixture_runs import write_run
+
+#: obs name → (sensors written to config.yaml or None, level of its returns)
+LAYOUTS = {
+    "pressure_c50": ([0.0], 120.0),
+    "pressure_c90": (None, 90.0),  # no obs.sensors in config.yaml: the name says 90 %
+    "pressure": ([0.0, 0.25], 170.0),
+    "pressure_c25_c50_c75": ([-0.25, 0.0, 0.25], 171.0),
+}
+SEEDS, EPISODES = (0, 1, 2), 8
+
+
+def episodes(level: float, seed: int, label: str) -> pd.DataFrame:
+    k = np.arange(EPISODES)
+    return pd.DataFrame(
+        {
+            "eval_disturbance": label,
+            "episode_seed": 2_000_000 + k,
+            "return": level + 2.0 * seed + 0.5 * k - (10.0 if label == "impulsive" else 0.0),
+            "length": 200,
+            "terminated": False,
+        }
+    )
+
+
+def finals(level: float, seed: int) -> dict:
+    return {d: (episodes(level, seed, d), None, None) for d in ("smooth", "impulsive")}
+
+
+@pytest.fixture(scope="module")
+def tree(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("sensors")
+    for obs, (where, level) in LAYOUTS.items():
+        for s in SEEDS:
+            d = write_run(root, "wagner_sensors", "wagner", "smooth", obs, 2, "td3", s,
+                          finals=finals(level, s))  # fmt: skip
+            if where is not None:
+                doc = yaml.safe_load((d / "config.yaml").read_text())
+                doc["obs"] = {"name": obs, "sensors": where}
+                (d / "config.yaml").write_text(yaml.safe_dump(doc))
+    for s in SEEDS:
+        write_run(root, "wagner_sensors", "wagner", "smooth", "full_wake", 2, "td3", s,
+                  finals=finals(180.0, s))  # fmt: skip
+    write_run(root, "wagner_sensors", "wagner", "smooth", "no_wake", 1, "lqg", 0,
+              finals=finals(175.0, 0))  # fmt: skip
+    return root
+
+
+def test_layouts_in_order_with_the_medians_of_their_rows(tree):
+    data = load_all(tree)
+    ep = sensors.layout_episodes(data)
+    assert [sensors.layout_label(s) for s in sensors.order(ep)] == [
+        "50 %", "90 %", "50, 75 %", "25, 50, 75 %"
+    ]  # fmt: skip
+    table = sensors.table(ep, sensors.references(data))
+    assert set(table["layout"]) == {"50 %", "90 %", "50, 75 %", "25, 50, 75 %", "LQG", "full wake"}
+    where = {sensors.layout_label(w or [0.4]): (o, "td3") for o, (w, _) in LAYOUTS.items()}
+    where.update({"LQG": ("no_wake", "lqg"), "full wake": ("full_wake", "td3")})
+    ep_all = data.episodes
+    for r in table.itertuples():
+        obs, agent = where[r.layout]
+        mask = (ep_all["obs"] == obs) & (ep_all["agent"] == agent)
+        rows = ep_all[mask & (ep_all["label"] == r.evaluated_on)]
+        assert r.median == pytest.approx(np.median(rows["return"]))
+        assert r.seeds == rows["run"].nunique() and r.episodes == len(rows)
+        per_seed = rows.groupby("run")["return"].median()
+        assert (r.seed_median_min, r.seed_median_max) == (per_seed.min(), per_seed.max())
+
+
+def test_figure_and_table_files(tree, tmp_path):
+    data = load_all(tree)
+    files = sensors.draw(data, Output(tmp_path, ("png",)))
+    assert sorted(f.name for f in files) == [
+        "wagner_sensors_layouts.csv", "wagner_sensors_layouts.md", "wagner_sensors_layouts.png"
+    ]  # fmt: skip
+    import matplotlib.pyplot as plt
+
+    ep = sensors.layout_episodes(data)
+    ax = sensors.draw_layouts(ep, sensors.references(data), "smooth")
+    lines = {
+        line.get_label(): line.get_ydata()[0]
+        for line in ax.get_lines()
+        if "median" in str(line.get_label())
+    }
+    assert lines == {
+        "LQG (median)": pytest.approx(175.0 + 1.75),
+        "full wake (median)": pytest.approx(182.0 + 1.75),
+    }
+    assert [t.get_text() for t in ax.get_xticklabels()] == [
+        "50 %",
+        "90 %",
+        "50, 75 %",
+        "25, 50, 75 %",
+    ]
+    plt.close("all")
+
+
+def test_python_m_analysis_draws_it(tree, tmp_path, capsys):
+    assert analysis_main(["--runs", str(tree), "--out", str(tmp_path), "--formats", "png"]) == 0
+    assert (tmp_path / "wagner_sensors_layouts.png").exists()
+    assert "wagner_sensors_layouts" in capsys.readouterr().out
