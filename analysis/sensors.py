@@ -22,7 +22,7 @@ import pandas as pd
 from . import plots
 from .load import RunData
 from .registry import Output, save
-from .style import BLUE, RED, TEXT_WIDTH, VIOLET, disturbance_label
+from .style import BLACK, BLUE, RED, TEXT_WIDTH, VIOLET, disturbance_label
 
 NAME = "wagner_sensors"
 EVALUATED = ("smooth", "impulsive")
@@ -95,7 +95,11 @@ def table(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame]) -> pd.DataFrame
     ]
     groups += [(label, None, df) for label, df in refs.items()]
     for label, n, df in groups:
-        for dist, g in df.groupby("label", sort=False):
+        present = list(dict.fromkeys(df["label"]))
+        for dist in [d for d in EVALUATED if d in present] + [
+            d for d in present if d not in EVALUATED
+        ]:
+            g = df[df["label"] == dist]
             r = g["return"].to_numpy(float)
             per_seed = g.groupby("run")["return"].median()
             rows.append(
@@ -116,39 +120,38 @@ def table(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame]) -> pd.DataFrame
 
 
 def draw_layouts(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame], evaluated: str, ax=None):
-    """One panel: a box per layout of the returns on ``evaluated``, reference medians as
-    dashed lines. Returns the axis."""
+    """One panel: a box per layout of the returns on ``evaluated``, then a box per reference
+    (LQG red, full wake violet) with its median as a dashed line across. Returns the axis."""
     import matplotlib.pyplot as plt
 
     if ax is None:
         _, ax = plt.subplots()
     layouts = order(episodes)
-    samples = [
-        episodes[(episodes["sensors"] == s) & (episodes["label"] == evaluated)]["return"].to_numpy(
-            float
-        )
-        for s in layouts
-    ]
-    positions = list(range(len(layouts)))
-    colors = [
-        BLUE if len(s) == 2 else (0.0, 0.3, 0.6) if len(s) > 2 else (0.4, 0.7, 1.0) for s in layouts
-    ]
-    plots.boxplot(samples, positions, ax, colors=colors)
+    on = episodes[episodes["label"] == evaluated]
+    samples = [on[on["sensors"] == s]["return"].to_numpy(float) for s in layouts]
+    shades = {1: (0.4, 0.7, 1.0), 2: BLUE, 3: (0.0, 0.3, 0.6)}
+    colors = [shades.get(len(s), (0.0, 0.3, 0.6)) for s in layouts]
+    labels = [layout_label(s) for s in layouts]
     styles = {"LQG": RED, "full wake": VIOLET}
     for label, df in refs.items():
         r = df[df["label"] == evaluated]["return"].to_numpy(float)
         if r.size:
-            ax.axhline(np.median(r), color=styles.get(label, "black"), linestyle="--",
-                       linewidth=1.0, label=f"{label} (median)")  # fmt: skip
-    plots.clip_low(samples, positions, ax)
-    ax.set_xticks(
-        positions, [layout_label(s) for s in layouts], rotation=45, ha="right", fontsize=7
-    )
+            samples.append(r)
+            colors.append(styles.get(label, BLACK))
+            labels.append(label)
+            ax.axhline(np.median(r), color=colors[-1], linestyle="--", linewidth=0.8,
+                       label=f"{label} (median)")  # fmt: skip
+    positions = list(range(len(samples)))
+    plots.boxplot(samples, positions, ax, colors=colors)
+    plots.clip_low(samples, positions, ax)  # a diverged layout cannot flatten the others
+    if len(samples) > len(layouts):
+        ax.axvline(len(layouts) - 0.5, color=BLACK, linewidth=0.5)
+    ax.set_xticks(positions, labels, rotation=45, ha="right", fontsize=7)
     ax.set_xlabel("pressure sensors (percent chord)")
     ax.set_ylabel("return")
     ax.set_title(f"evaluated on {disturbance_label(evaluated)}", fontsize=8)
-    if refs:
-        ax.legend(fontsize=6, loc="lower right")
+    if len(samples) > len(layouts):
+        ax.legend(fontsize=6, loc="best")
     return ax
 
 

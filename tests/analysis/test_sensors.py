@@ -108,6 +108,8 @@ def test_figure_and_table_files(tree, tmp_path):
         "90 %",
         "50, 75 %",
         "25, 50, 75 %",
+        "LQG",
+        "full wake",
     ]
     plt.close("all")
 
