@@ -90,7 +90,7 @@ def table(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame]) -> pd.DataFrame
     ``episodes``, the pooled ``median`` and quartiles of the return, and the lowest and
     highest seed median."""
     rows = []
-    groups = [
+    groups: list[tuple[str, int | None, pd.DataFrame]] = [
         (layout_label(s), len(s), episodes[episodes["sensors"] == s]) for s in order(episodes)
     ]
     groups += [(label, None, df) for label, df in refs.items()]

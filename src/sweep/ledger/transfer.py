@@ -347,11 +347,11 @@ def run_transfer(plan: TransferPlan, source: Path, runs_dir: Path) -> tuple[Tall
             "checkpoint_step": int(RunDir(p.folder).status().get("steps", cell.budget.total_steps)),
             "model_sha256": sha256_file(RunDir(p.folder).model),
         }
-        source = os.path.relpath(p.folder.resolve(), entry.resolve())
+        where = os.path.relpath(p.folder.resolve(), entry.resolve())
         record = {
             "kind": "policy",
             "label": str(p.entry),
-            "source": source,
+            "source": where,
             "cell": identity["cell"],
             "identity": identity,
         }
