@@ -19,7 +19,7 @@ from typing import Any
 
 from sweep.config_errors import ConfigError
 
-METADATA = ("name", "env", "envs", "eval", "label", "trained")
+METADATA = ("name", "env", "envs", "eval", "label", "trained", "algorithm")
 
 #: Old ``_target_`` module prefixes (before the layout of docs/architecture.md) → new ones.
 MOVED = {

@@ -9,6 +9,8 @@ values, beside a few *metadata* keys that describe the option rather than config
 - ``eval`` (disturbances): the checkpoint-evaluation disturbances of a cell trained on it;
 - ``label`` (agents): the agent's label in the run folder's path; ``trained``: a learning agent
   (built with the env and the seed, then trained) rather than a fixed controller.
+- ``algorithm`` (agents): the SB3 class that loads a learning agent's saved models
+  (``TD3`` when absent).
 
 :func:`build` calls the constructor with the other keys plus the *context* the caller
 injects (the env's ``n_steps`` and ``tau``, a controller's ``lift_index`` …; only the ones

@@ -91,7 +91,7 @@ def check(
     how = "use another name=… or runs_dir=… for this configuration, or delete the folder"
     diffs = differences(stored, new)
     old_total, new_total = int(stored.get("total_steps", 0)), int(new.get("total_steps", 0))
-    td3 = new.get("agent", {}).get("name") == "td3"
+    trained = bool(new.get("agent", {}).get("trained", False))  # TD3, SAC: not a baseline
     if diffs:
         if new_total != old_total:
             diffs.insert(0, f"total_steps={old_total} (now {new_total})")
@@ -101,7 +101,7 @@ def check(
             + (f" and {len(diffs) - 8} more" if len(diffs) > 8 else "")
             + f"; {how}"
         )
-    if not td3 or new_total == old_total:
+    if not trained or new_total == old_total:
         return "same"
     if new_total < old_total:
         raise ConfigError(

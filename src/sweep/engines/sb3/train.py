@@ -1,4 +1,4 @@
-"""Train one TD3 cell with SB3 through its run session (the reference engine).
+"""Train one TD3 or SAC cell with SB3 through its run session (the reference engine).
 
 ``train(session)`` builds the model (or loads the session's resume checkpoint: model,
 replay buffer and every random state, so the resumed run's rows and model are bit for
@@ -13,6 +13,7 @@ import logging
 import time
 
 from sweep.cell.compose import Cell
+from sweep.engines.sb3.agents import algorithm_class
 from sweep.engines.sb3.callbacks import (
     CheckpointEvalCallback,
     ProgressCallback,
@@ -27,8 +28,6 @@ log = logging.getLogger("sweep.train")
 
 def train(session: RunSession) -> None:
     """Train the session's cell to its budget; the session records every row and state."""
-    from stable_baselines3 import TD3
-
     cell = session.cell
     cfg = cell.config
     total = cell.budget.total_steps
@@ -38,7 +37,8 @@ def train(session: RunSession) -> None:
         model = cell.make_agent(env)
         start = 0
     else:
-        model = TD3.load(io.BytesIO(resume.model), env=env, device="cpu")
+        sb3_class = algorithm_class(str(cell.agent.get("algorithm", "TD3")))
+        model = sb3_class.load(io.BytesIO(resume.model), env=env, device="cpu")
         load_buffer(model.replay_buffer, resume.buffer)
         restore_state(model, resume.state)  # last: loading reseeds every generator
         start = resume.step
