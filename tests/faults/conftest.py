@@ -23,6 +23,17 @@ def wagner_ref(tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
+def short_sac_ref(tmp_path_factory):
+    return _reference(tmp_path_factory, harness.with_agent(harness.SHORT, "sac"), "short_sac_ref")
+
+
+@pytest.fixture(scope="session")
+def wagner_sac_ref(tmp_path_factory):
+    args = harness.with_agent(harness.WAGNER, "sac")
+    return _reference(tmp_path_factory, args, "wagner_sac_ref")
+
+
+@pytest.fixture(scope="session")
 def viscous_ref(tmp_path_factory):
     return _reference(tmp_path_factory, harness.VISCOUS, "viscous_ref")
 

@@ -43,6 +43,29 @@ VISCOUS = ("env=viscous", "disturbance=two_pulses", "obs=pressure", "scale=smoke
 ENGINES = ("sb3", "population")
 #: The population kill harness: three members (P = 3) of the Wagner smoke run.
 POPULATION = (*WAGNER[:-1], "seed=3,4,5")
+#: The agents every rule of the SB3 engine's ledger is tested with (``agent=<name>``).
+AGENTS = ("td3", "sac")
+
+
+def with_agent(args, agent: str = "td3") -> tuple[str, ...]:
+    """``args`` training ``agent`` (TD3 is the config's default agent)."""
+    return tuple(args) if agent == "td3" else (*args, f"agent={agent}")
+
+
+def reference(request, run: str, agent: str = "td3") -> dict:
+    """The session's uninterrupted ``run`` (``short``, ``wagner``) of ``agent``
+    (the ``<run>_ref`` / ``<run>_<agent>_ref`` fixtures of conftest.py)."""
+    name = f"{run}_ref" if agent == "td3" else f"{run}_{agent}_ref"
+    return request.getfixturevalue(name)
+
+
+def assert_sac_state(led: dict) -> None:
+    """A SAC ledger's model holds the learnt entropy coefficient and its Adam moments (so
+    :func:`assert_same` compares them), and training moved α away from its start α = 1."""
+    model = led["model"]
+    log_alpha = model["pytorch_variables.pth/log_ent_coef"]
+    assert log_alpha.shape == (1,) and abs(float(log_alpha.detach())) > 1e-3, log_alpha
+    assert any(k.startswith("ent_coef_optimizer.pth/state/") for k in model), sorted(model)
 
 
 def engine_args(args, engine: str = "sb3") -> list[str]:

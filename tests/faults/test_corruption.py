@@ -9,16 +9,25 @@ import pytest
 from tests.faults import harness
 
 
-@pytest.fixture(scope="module")
-def killed(tmp_path_factory):
-    """The short run SIGKILLed just after its second checkpoint's marker."""
-    runs = tmp_path_factory.mktemp("killed")
-    r = harness.launch(harness.SHORT, runs, "commit:2")
+def _killed(tmp_path_factory, agent):
+    """The short run of ``agent`` SIGKILLed just after its second checkpoint's marker."""
+    runs = tmp_path_factory.mktemp(f"killed_{agent}")
+    r = harness.launch(harness.with_agent(harness.SHORT, agent), runs, "commit:2")
     assert r.returncode == harness.EXPECTED_RC["KILL"], r.stderr[-2000:]
     d = harness.folder(runs)
     steps = sorted(int(p.stem.split("_")[1]) for p in d.glob("checkpoints/checkpoint_*.json"))
     assert len(steps) == 2
     return runs, steps
+
+
+@pytest.fixture(scope="module")
+def killed(tmp_path_factory):
+    return _killed(tmp_path_factory, "td3")
+
+
+@pytest.fixture(scope="module")
+def killed_sac(tmp_path_factory):
+    return _killed(tmp_path_factory, "sac")
 
 
 def _copy(killed, tmp_path):
@@ -59,10 +68,10 @@ def _cut_committed_rows(d, last):
     return p, "lost rows written before checkpoint"
 
 
-def _check(killed, tmp_path, short_ref, damage):
+def _check(killed, tmp_path, short_ref, damage, agent="td3"):
     runs, d, steps = _copy(killed, tmp_path)
     path, what = damage(d, steps[-1])
-    r = harness.launch(harness.SHORT, runs)
+    r = harness.launch(harness.with_agent(harness.SHORT, agent), runs)
     assert r.returncode == 0, r.stderr[-3000:]
     log = r.stdout + r.stderr
     warned = [line for line in log.splitlines() if "WARNING" in line and str(path) in line]
@@ -86,3 +95,16 @@ def test_half_csv_row_is_cut_back(killed, tmp_path, short_ref):
 def test_damaged_checkpoint_falls_back(killed, tmp_path, short_ref, damage):
     log = _check(killed, tmp_path, short_ref, damage)
     assert f"from step {killed[1][0]}" in log
+
+
+# SAC: the same fallbacks, in the slow tier (its fast kill test already resumes a SAC run
+# from a checkpoint; the fallback itself is the session's, whatever the agent).
+SAC_DAMAGES = [_truncate_buffer, _half_row, _garbage_marker, _missing_model, _cut_committed_rows]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("damage", SAC_DAMAGES)
+def test_sac_damaged_checkpoint_falls_back(killed_sac, tmp_path, short_sac_ref, damage):
+    log = _check(killed_sac, tmp_path, short_sac_ref, damage, agent="sac")
+    first, last = killed_sac[1]
+    assert f"from step {last if damage is _half_row else first}" in log

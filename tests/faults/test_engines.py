@@ -27,6 +27,12 @@ SLOW = pytest.mark.slow
 # 3000 steps, a checkpoint every 100: A still trains when B has started (smoke nets are fast)
 LONG = tuple("total_steps=3000" if a.startswith("total_steps=") else a for a in harness.SHORT)
 TINY = (*harness.SHORT[:5], "scale.eval_every=100", "progress=off", "seed=2")
+#: (engine, agent) pairs: both engines train TD3; SAC (engine=sb3 only) in the slow tier,
+#: its fast copy of the ledger's rules being test_kills' SAC kill.
+CASES = [
+    *[(engine, "td3") for engine in ENGINES],
+    pytest.param("sb3", "sac", marks=SLOW, id="sb3-sac"),
+]
 
 
 def _ref(request, engine):
@@ -52,13 +58,14 @@ def _wait_for(pattern, root, deadline):
     raise AssertionError(f"no {pattern} under {root}")
 
 
-@pytest.mark.parametrize("engine", ENGINES)
-def test_second_launch_exits_naming_the_holder_and_no_row_is_duplicated(tmp_path, engine):
-    a = _popen(LONG, tmp_path, engine)
+@pytest.mark.parametrize("engine, agent", CASES)
+def test_second_launch_exits_naming_the_holder_and_no_row_is_duplicated(tmp_path, engine, agent):
+    args = harness.with_agent(LONG, agent)
+    a = _popen(args, tmp_path, engine)
     deadline = time.time() + 600
     lock = _wait_for(".lock", tmp_path, deadline)
     t0 = time.monotonic()
-    b = harness.launch(LONG, tmp_path, engine=engine)
+    b = harness.launch(args, tmp_path, engine=engine)
     assert b.returncode == 3 and time.monotonic() - t0 < 60, b.stderr[-2000:]
     assert f"pid={a.pid}" in b.stderr and f"host={platform.node()}" in b.stderr
     assert "Traceback" not in b.stderr and len(b.stderr.strip().splitlines()) == 1
@@ -92,21 +99,22 @@ def test_sigterm_leaves_interrupted_and_a_relaunch_resumes_exactly(tmp_path, eng
 
 
 @SLOW
-@pytest.mark.parametrize("engine", ENGINES)
-def test_identity_refusal_and_total_steps_extension(tmp_path, engine):
+@pytest.mark.parametrize("engine, agent", CASES)
+def test_identity_refusal_and_total_steps_extension(tmp_path, engine, agent):
+    tiny = harness.with_agent(TINY, agent)
     more = ["total_steps=200", "keep_replay_buffer=true"]
-    assert harness.launch(TINY, tmp_path / "x", engine=engine, more=more).returncode == 0
+    assert harness.launch(tiny, tmp_path / "x", engine=engine, more=more).returncode == 0
     d = harness.folder(tmp_path / "x")
     before = (d / "status.json").read_text()
-    r = harness.launch((*TINY[:4], "scale=quick", *TINY[6:]), tmp_path / "x", engine=engine)
+    r = harness.launch((*tiny[:4], "scale=quick", *tiny[6:]), tmp_path / "x", engine=engine)
     assert r.returncode == 2, r.stderr[-2000:]
     (line,) = r.stderr.strip().splitlines()
     assert "scale.name=smoke (now quick)" in line and str(d) in line
     assert (d / "status.json").read_text() == before
-    longer = harness.launch(TINY, tmp_path / "x", engine=engine, more=["total_steps=400"])
+    longer = harness.launch(tiny, tmp_path / "x", engine=engine, more=["total_steps=400"])
     assert longer.returncode == 0, longer.stderr[-2000:]
     assert "continue to total_steps=400" in longer.stdout + longer.stderr
-    ref = harness.launch(TINY, tmp_path / "ref", engine=engine, more=["total_steps=400"])
+    ref = harness.launch(tiny, tmp_path / "ref", engine=engine, more=["total_steps=400"])
     assert ref.returncode == 0, ref.stderr[-2000:]
     harness.assert_same(harness.ledger(d), harness.ledger(harness.folder(tmp_path / "ref")))
 
@@ -135,6 +143,7 @@ ENGINE_CASES = [
     (["engine.max_population=0"], ["engine.max_population=0", "integer ≥ 1"]),
     (["engine.device=tpu"], ["engine.device=tpu", "auto, cpu, cuda"]),
     (["env=viscous"], ["env=viscous", "engine=sb3"]),
+    (["agent=sac"], ["agent=sac", "engine=sb3"]),  # the population engine trains TD3 only
 ]
 
 

@@ -24,25 +24,42 @@ KILLS = FIRST_CHECKPOINT + FINAL + AFTER_MARKER + IN_EVALUATION + RANDOM_STEPS
 TERMS = ["write:8:TERM", "eval:2:TERM", "commit:1:TERM", "write:34:TERM", "step:517:TERM"]
 
 
-@pytest.mark.parametrize("fault", ["eval:3:TERM", pytest.param("write:8", marks=pytest.mark.slow)])
-# SIGTERM during an evaluation; the buffer half-written and the rest in the slow tier
-def test_fast_kills_resume_exactly(tmp_path, short_ref, fault):
-    d, _ = harness.kill_case(harness.SHORT, tmp_path, fault)
-    harness.assert_same(harness.ledger(d), short_ref)
+SLOW = pytest.mark.slow
+#: SIGTERM during an evaluation, per agent, in the fast tier; the buffer half-written and
+#: the rest in the slow tier (SAC's entropy state and policy sampling are resumed too).
+FAST_KILLS = [
+    *[(agent, "eval:3:TERM") for agent in harness.AGENTS],
+    *[pytest.param(agent, "write:8", marks=SLOW) for agent in harness.AGENTS],
+]
 
 
-@pytest.mark.slow
+@pytest.mark.parametrize("agent, fault", FAST_KILLS)
+def test_fast_kills_resume_exactly(tmp_path, request, agent, fault):
+    ref = harness.reference(request, "short", agent)
+    d, _ = harness.kill_case(harness.with_agent(harness.SHORT, agent), tmp_path, fault)
+    got = harness.ledger(d)
+    harness.assert_same(got, ref)
+    if agent == "sac":
+        harness.assert_sac_state(got)
+
+
+@SLOW
+@pytest.mark.parametrize("agent", harness.AGENTS)
 @pytest.mark.parametrize("fault", KILLS + TERMS)
-def test_wagner_smoke_killed_anywhere_resumes_exactly(tmp_path, wagner_ref, fault):
+def test_wagner_smoke_killed_anywhere_resumes_exactly(tmp_path, request, agent, fault):
     assert len(KILLS) + 1 >= 20 and len(TERMS) >= 5  # + the external kill below
-    d, _ = harness.kill_case(harness.WAGNER, tmp_path, fault)
-    harness.assert_same(harness.ledger(d), wagner_ref)
+    ref = harness.reference(request, "wagner", agent)
+    d, _ = harness.kill_case(harness.with_agent(harness.WAGNER, agent), tmp_path, fault)
+    harness.assert_same(harness.ledger(d), ref)
 
 
-@pytest.mark.slow
-def test_wagner_smoke_killed_from_outside_at_a_random_time(tmp_path, wagner_ref):
-    d = harness.external_kill(harness.WAGNER, tmp_path, random.Random(4).uniform(0.5, 6.0))
-    harness.assert_same(harness.ledger(d), wagner_ref)
+@SLOW
+@pytest.mark.parametrize("agent", harness.AGENTS)
+def test_wagner_smoke_killed_from_outside_at_a_random_time(tmp_path, request, agent):
+    ref = harness.reference(request, "wagner", agent)
+    args = harness.with_agent(harness.WAGNER, agent)
+    d = harness.external_kill(args, tmp_path, random.Random(4).uniform(0.5, 6.0))
+    harness.assert_same(harness.ledger(d), ref)
 
 
 @pytest.mark.slow
