@@ -142,8 +142,8 @@ def help_text() -> str:
         "  local runs jobs one after another; joblib one per core; slurm a job array",
         "  (submitit); slurm_local the same through a local executor.",
         "Engines (engine=...): " + ", ".join(options("engine")),
-        "  sb3 one SB3 TD3 process per run (the reference); population trains many TD3",
-        "  members per process (CPU or GPU: engine.device=cuda).",
+        "  sb3 one SB3 process per run (TD3 or SAC; the reference); population trains many",
+        "  TD3 members per process (CPU or GPU: engine.device=cuda).",
         "",
         "Examples:",
     ]

@@ -13,7 +13,7 @@ from sweep.cell.config import SweepConfig, register
 from sweep.cell.options import BUILT_GROUPS as BUILT
 from sweep.cell.options import fits
 from sweep.config_errors import ConfigError
-from sweep.engines.sb3.agents import td3_kwargs
+from sweep.engines.sb3.agents import sac_kwargs, td3_kwargs
 from sweep.envs import ENVS
 from sweep.launch import CONF_DIR
 
@@ -90,7 +90,8 @@ def test_every_option_builds_and_config_yaml_rebuilds_its_env(group, opt, env, t
     cell = compose_cell(cfg)
     assert cell_dir(cfg).count("/") == 2
     if cfg.agent.trained:
-        assert td3_kwargs(cfg)["learning_starts"] == cfg.scale.learning_starts
+        kwargs = {"TD3": td3_kwargs, "SAC": sac_kwargs}[cfg.agent.get("algorithm", "TD3")]
+        assert kwargs(cfg)["learning_starts"] == cfg.scale.learning_starts
     else:
         cell.controller().reset(1)
     atomic_write_text(RunDir(tmp_path).config, config_text(cell))

@@ -267,6 +267,8 @@ def check_ranges(cfg: SweepConfig) -> None:
     if cfg.agent.trained:
         for key in ("batch_size", "buffer_size"):
             _at_least(f"agent.{key}", cfg.agent.params.get(key, 1), 1)
+        if cfg.agent.params.get("use_sde"):  # SAC's gSDE noise is not in a resume checkpoint
+            raise _reject("agent.use_sde", "true", "false (a resumed run would not be exact)")
     for i, fe in enumerate(cfg.final_evals):
         _at_least(f"final_evals[{i}].episodes", fe.episodes, 1)
         _at_least(f"final_evals[{i}].series", fe.series, 0)

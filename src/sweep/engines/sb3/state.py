@@ -1,10 +1,15 @@
-"""What an SB3 TD3 run's resume checkpoint holds, and how it is put back exactly.
+"""What an SB3 TD3 or SAC run's resume checkpoint holds, and how it is put back exactly.
 
 See :mod:`sweep.ledger.checkpoint` for where checkpoints are taken and how they commit.
 ``resume_<c>.zip`` is the SB3 model (networks, targets, Adam moments, ``_n_updates``,
-``_episode_num``, ``num_timesteps``, ``_last_obs``), ``buffer_<c>.npz`` the replay buffer's
-filled rows with ``pos`` and ``full``, and ``state_<c>.pkl`` every random state SB3 draws
-from plus the env generator's state before the reset that began the in-flight episode.
+``_episode_num``, ``num_timesteps``, ``_last_obs``; for SAC also the entropy coefficient
+``log_ent_coef``, its Adam optimiser and ``target_entropy``), ``buffer_<c>.npz`` the replay
+buffer's filled rows with ``pos`` and ``full``, and ``state_<c>.pkl`` every random state SB3
+draws from plus the env generator's state before the reset that began the in-flight episode.
+TD3's exploration noise draws from numpy's global generator, SAC's policy samples from
+torch's; both are in ``state_<c>.pkl``. SAC's gSDE (``use_sde``) is refused at composition
+(:func:`sweep.cell.config.check_ranges`): its noise matrix is drawn at each rollout start,
+before the checkpoint, and is not in the model's state.
 """
 
 from __future__ import annotations
