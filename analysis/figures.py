@@ -23,6 +23,7 @@ from . import viscous_figures as vf
 from . import wagner_figures as wf
 from .load import RunData, launched_experiment
 from .registry import SEEDS_0_9, Need, Output, Selector, missing, renamed
+from .style import RL_AGENTS
 from .tables import SUMMARY_HEADING, summary_table, summary_text, write_table
 
 Draw = Callable[[RunData, Selector, Output, str], list[Path]]
@@ -36,6 +37,8 @@ VISCOUS_BASELINES = "python -m sweep.launch experiment=viscous_baselines -m"
 VISCOUS_CONVERGENCE = "python -m sweep.launch experiment=viscous_convergence -m"
 
 _W, _V, _TD3 = ("wagner",), ("viscous",), ("td3",)
+#: the RL roles in other experiments (name=…): any learning agent, SAC too
+_ANY_RL = {"agent": tuple(RL_AGENTS)}
 _OBS_MEM = ("obs", "memory")
 P_AGENTS = tuple(f"proportional-{g}" for g in ("0.25", "0.5", "0.75", "1.0"))
 PULSE_EPISODES = tuple(f"episodes:{d}" for d in vf.PULSES)
@@ -60,7 +63,14 @@ def _wagner_rl(sources: tuple[str, ...], trained: tuple[str, ...]) -> Need:
         "memory": (2,),
     }
     return Need(
-        "rl", "wagner_boxplots", filters, sources, WAGNER_BOXPLOTS, seeds=SEEDS_0_9, relax=_OBS_MEM
+        "rl",
+        "wagner_boxplots",
+        filters,
+        sources,
+        WAGNER_BOXPLOTS,
+        seeds=SEEDS_0_9,
+        relax=_OBS_MEM,
+        widen=_ANY_RL,
     )
 
 
@@ -90,7 +100,14 @@ def _viscous_rl(sources: tuple[str, ...], role: str = "rl", seeds=SEEDS_0_9) -> 
         "memory": (4,),
     }
     return Need(
-        role, "viscous_curves", filters, sources, VISCOUS_CURVES, seeds=seeds, relax=("memory",)
+        role,
+        "viscous_curves",
+        filters,
+        sources,
+        VISCOUS_CURVES,
+        seeds=seeds,
+        relax=("memory",),
+        widen=_ANY_RL,
     )
 
 
@@ -130,6 +147,7 @@ FIGURES: tuple[FigureSpec, ...] = (
                 WAGNER_CURVES,
                 seeds=SEEDS_0_9,
                 relax=(*_OBS_MEM, "disturbance"),  # other experiments: any training disturbance
+                widen=_ANY_RL,
             ),
             _wagner_baseline("lqg", ("evaluations",)),  # its level on the same episodes
         ),
@@ -184,6 +202,7 @@ FIGURES: tuple[FigureSpec, ...] = (
                 VISCOUS_CURVES,
                 seeds=SEEDS_0_9,
                 relax=("memory",),
+                widen=_ANY_RL,
             ),
         ),
     ),

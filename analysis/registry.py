@@ -9,7 +9,8 @@ command that produces them.
 A :class:`Selector` picks a role's rows from a tidy frame. For a canonical figure it filters
 on the role's experiment name and all its filters; for another experiment name N (e.g.
 ``demo``) every role is looked up inside N, and the role's ``relax`` keys (e.g. ``obs``,
-``memory``) are not filtered, so that a smoke sweep over other observation sets still draws.
+``memory``) are not filtered, so that a smoke sweep over other observation sets still draws;
+its ``widen`` keys take wider values there (an RL role: TD3 or SAC).
 """
 
 from __future__ import annotations
@@ -39,6 +40,9 @@ class Need:
     command: str
     seeds: tuple[int, ...] | None = None
     relax: tuple[str, ...] = ()
+    # in other experiments, these keys take these values instead (the RL roles: any
+    # learning agent, SAC too, where the paper's cells are TD3's)
+    widen: Mapping[str, tuple] = field(default_factory=dict, hash=False)
 
     def cells(self) -> list[dict]:
         """Every required cell: the product of the filter values."""
@@ -71,7 +75,8 @@ class Selector:
         out = {"name": (need.experiment if self.name is None else self.name,)}
         for key, values in need.filters.items():
             if self.name is None or key not in need.relax:
-                out[key] = tuple(values)
+                wide = need.widen.get(key) if self.name is not None else None
+                out[key] = tuple(values if wide is None else wide)
         return out
 
     def __call__(self, df: pd.DataFrame, role: str, labels: Sequence[str] | None = None):

@@ -151,8 +151,41 @@ def gain_of(agent: str) -> float | None:
     return None
 
 
+#: The learning agents by run-folder label, with their legend name (the paper's TD3 is
+#: "RL"); every other agent of a run folder is a baseline controller.
+RL_AGENTS = {"td3": "RL", "sac": "SAC"}
+
+
+def is_rl(agent: str) -> bool:
+    """Whether ``agent`` (a run folder's agent label) is a learning agent."""
+    return agent in RL_AGENTS
+
+
+def rl_order(agent: str) -> tuple[int, str]:
+    """Sort key of learning agents: TD3 (the paper's) first, then :data:`RL_AGENTS`' order."""
+    known = list(RL_AGENTS)
+    return (known.index(agent), agent) if agent in known else (len(known), agent)
+
+
+def rl_name(agent: str) -> str:
+    """Legend name of a learning agent: 'RL' (TD3, as in the paper), 'SAC'."""
+    return RL_AGENTS.get(agent, agent.upper())
+
+
+def rl_color(
+    agent: str, obs: str, present: list[str] | tuple[str, ...] = (), several: bool = False
+) -> tuple[float, float, float]:
+    """The observation set's colour; when a figure holds several agents, the agents other
+    than TD3 draw it half-way to black, so that hue says obs and shade says agent."""
+    color = obs_color(obs, present)
+    if several and agent != "td3":
+        return (color[0] / 2, color[1] / 2, color[2] / 2)
+    return color
+
+
 def agent_label(agent: str, obs: str | None = None) -> str:
-    """Legend text of a controller: 'no control', 'LQG', 'P (K_p = 0.5)', 'RL (pressure)'."""
+    """Legend text of a controller: 'no control', 'LQG', 'P (K_p = 0.5)', 'RL (pressure)',
+    'SAC (pressure)'."""
     gain = gain_of(agent)
     if gain is not None:
         return rf"P ($K_p$ = {gain:g})"
@@ -160,7 +193,8 @@ def agent_label(agent: str, obs: str | None = None) -> str:
         return "no control"
     if agent.startswith("lqg"):
         return "LQG" if agent == "lqg" else "LQG (designed)"
-    return f"RL ({obs_label(obs)})" if obs else "RL"
+    name = rl_name(agent) if is_rl(agent) else "RL"
+    return f"{name} ({obs_label(obs)})" if obs else name
 
 
 def rl_cell_label(series: Any) -> str:
@@ -169,8 +203,9 @@ def rl_cell_label(series: Any) -> str:
     if series is None or len(series) == 0:
         return ""
     row = series.iloc[0]
+    name = rl_name(str(row["agent"])) if "agent" in row else "RL"
     return (  # two lines: one would run into the next column's title
-        f"RL: trained on {disturbance_label(str(row['disturbance']))}, "
+        f"{name}: trained on {disturbance_label(str(row['disturbance']))}, "
         f"{obs_label(str(row['obs']))},\nmemory {int(row['memory'])}, seed {int(row['seed'])}"
     )
 

@@ -30,10 +30,13 @@ from .style import (
     agent_style,
     disturbance_label,
     gain_of,
-    obs_color,
+    is_rl,
     obs_label,
     obs_order,
     rl_cell_label,
+    rl_color,
+    rl_name,
+    rl_order,
 )
 from .tables import TABLE_METRICS, viscous_table, viscous_table_text, write_table
 from .wagner_figures import _episode, _letter, best_rl_series
@@ -61,15 +64,17 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
             layout="constrained",
         )
         present = sorted(ev["obs"].unique(), key=obs_order)
+        several = ev["agent"].nunique() > 1  # e.g. TD3 and SAC: SAC's lines a darker shade
         for j, dist in enumerate(columns):
             ax = axes[0, j]
             rows = ev[ev["disturbance"] == dist]
-            for (obs, evd), cell in rows.groupby(["obs", "eval_disturbance"], sort=True):
+            cells = rows.groupby(["agent", "obs", "eval_disturbance"], sort=True)
+            for (agent, obs, evd), cell in cells:
                 curve = training_curve(cell, value="return", window=window)
                 plots.training_curve(
                     curve,
                     ax,
-                    color=obs_color(obs, present),
+                    color=rl_color(agent, obs, present, several),
                     linestyle=PULSE_LINESTYLES.get(evd, "-."),
                 )
             ax.set_title(f"{_letter(j)} trained on {disturbance_label(dist)}")
@@ -78,9 +83,15 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
         axes[0, 0].set_ylabel(LABELS["return"])
         obs_present = present
         evd_present = [d for d in PULSES if (ev["eval_disturbance"] == d).any()]
-        handles = [Line2D([], [], color=obs_color(o, present)) for o in obs_present]
+        pairs = sorted(
+            set(zip(ev["agent"], ev["obs"], strict=True)),
+            key=lambda p: (rl_order(p[0]), obs_order(p[1])),
+        )
+        if not several:
+            pairs = [(str(ev["agent"].iloc[0]), o) for o in obs_present]
+        handles = [Line2D([], [], color=rl_color(a, o, present, several)) for a, o in pairs]
         handles += [Line2D([], [], color=BLACK, linestyle=PULSE_LINESTYLES[d]) for d in evd_present]
-        texts = [obs_label(o) for o in obs_present]
+        texts = [f"{rl_name(a)}, {obs_label(o)}" if several else obs_label(o) for a, o in pairs]
         texts += [f"eval. {disturbance_label(d)}" for d in evd_present]
         fig.legend(
             handles,
@@ -96,15 +107,22 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
 def _controllers(episodes: pd.DataFrame) -> list[tuple[str, pd.DataFrame, dict]]:
     """(label, rows, style) per controller: none, P by gain, RL by obs."""
     out = []
-    base = episodes[episodes["agent"] != "td3"]
+    learnt = episodes["agent"].map(is_rl).astype(bool)
+    base = episodes[~learnt]
     for agent in sorted(base["agent"].unique(), key=lambda a: (gain_of(a) or -1.0, a)):
         out.append((agent_label(agent), base[base["agent"] == agent], agent_style(agent)))
-    rl = episodes[episodes["agent"] == "td3"]
+    rl = episodes[learnt]
     present = sorted(rl["obs"].unique(), key=obs_order)
-    for obs in present:
-        style = {"color": obs_color(obs, present)}
-        text = "RL with\npressure" if obs == "pressure" else f"RL\n{obs_label(obs)}"
-        out.append((text, rl[rl["obs"] == obs], style))
+    several = rl["agent"].nunique() > 1
+    for agent in sorted(rl["agent"].unique(), key=rl_order):
+        for obs in present:
+            rows = rl[(rl["agent"] == agent) & (rl["obs"] == obs)]
+            if rows.empty:
+                continue
+            style = {"color": rl_color(agent, obs, present, several)}
+            name = rl_name(agent)
+            text = f"{name} with\npressure" if obs == "pressure" else f"{name}\n{obs_label(obs)}"
+            out.append((text, rows, style))
     return out
 
 
@@ -245,7 +263,7 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
             for a in sorted(base["agent"].unique(), key=lambda a: gain_of(a) or -1)
         ]
         rl = best_rl_series(data, select, "rl", label)
-        lines += [("td3", rl)] if len(rl) else []
+        lines += [(str(rl["agent"].iloc[0]), rl)] if len(rl) else []
         if lines:
             columns.append((label, lines))
     if not columns:
@@ -265,7 +283,7 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
                 style = agent_style(agent)
                 for i, q in enumerate(("alpha_ddot", "alpha", "c_L")):
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
-            rl_cell = rl_cell_label(dict(lines).get("td3"))  # which RL run this column shows
+            rl_cell = rl_cell_label(lines[-1][1] if is_rl(lines[-1][0]) else None)  # its RL run
             title = f"{_letter(j)} {disturbance_label(label)} episode"
             axes[0, j].set_title(title + (f"\n{rl_cell}" if rl_cell else ""))
             axes[-1, j].set_xlabel(LABELS["t"])

@@ -29,10 +29,13 @@ from .style import (
     agent_label,
     agent_style,
     disturbance_label,
-    obs_color,
+    is_rl,
     obs_label,
     obs_order,
     rl_cell_label,
+    rl_color,
+    rl_name,
+    rl_order,
 )
 
 WAGNER_DISTURBANCES = ("smooth", "impulsive")
@@ -57,6 +60,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
     columns += sorted(trained - set(columns))  # a user's own disturbances, after the paper's
     if not columns:
         return []
+    several = ev["agent"].nunique() > 1  # e.g. TD3 and SAC: the label names the agent
     window = plots.curve_window(ev)
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
@@ -72,11 +76,14 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
         for j, dist in enumerate(columns):
             rows = ev[ev["disturbance"] == dist]
             present = list(ev["obs"].unique())
-            cells = rows.groupby(["obs", "memory"], sort=True)
-            for (obs, memory), cell in sorted(cells, key=lambda g: (obs_order(g[0][0]), g[0])):
-                color = obs_color(obs, present)
+            cells = rows.groupby(["agent", "obs", "memory"], sort=True)
+            for (agent, obs, memory), cell in sorted(
+                cells, key=lambda g: (rl_order(g[0][0]), obs_order(g[0][1]), g[0])
+            ):
+                color = rl_color(agent, obs, present, several)
                 ls = MEMORY_LINESTYLES.get(int(memory), "-.")
                 label = f"{obs_label(obs)}, memory {int(memory)}"
+                label = f"{rl_name(agent)}, {label}" if several else label
                 for i, value in enumerate(("length", "return")):
                     curve = training_curve(cell, value=value, window=window)
                     plots.training_curve(curve, axes[i, j], color=color, linestyle=ls)
@@ -114,12 +121,14 @@ def _lqg_level(lqg: pd.DataFrame, dist: str) -> float | None:
 def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple]]:
     groups = []
     several = rl[["obs", "memory"]].drop_duplicates().shape[0] > 1
+    agents = rl["agent"].nunique() > 1
     for dist in RL_TRAINING:
-        for (obs, memory), rows in rl[rl["disturbance"] == dist].groupby(["obs", "memory"]):
-            text = f"RL trained on\n{disturbance_label(dist)}"
+        cells = rl[rl["disturbance"] == dist].groupby(["agent", "obs", "memory"])
+        for (agent, obs, memory), rows in sorted(cells, key=lambda g: rl_order(g[0][0])):
+            text = f"{rl_name(agent)} trained on\n{disturbance_label(dist)}"
             if several:
                 text += f"\n({obs_label(obs)}, m{int(memory)})"
-            groups.append((text, rows, obs_color(obs)))
+            groups.append((text, rows, rl_color(agent, obs, several=agents)))
     return groups
 
 
@@ -198,7 +207,7 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
         rl = best_rl_series(data, select, "rl", dist, train=dist)
         if rl.empty and select.name is not None:  # a smoke sweep may train on one kind only
             rl = best_rl_series(data, select, "rl", dist)
-        lines.append(("td3", rl))
+        lines.append((str(rl["agent"].iloc[0]) if len(rl) else "td3", rl))
         lines = [(a, s) for a, s in lines if len(s)]
         if lines:
             columns.append((dist, lines))
@@ -223,7 +232,7 @@ def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> li
                 style = agent_style(agent)
                 for i, q in enumerate(quantities[1:], start=1):
                     plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
-            rl_cell = rl_cell_label(dict(lines).get("td3"))  # which RL run this column shows
+            rl_cell = rl_cell_label(lines[-1][1] if is_rl(lines[-1][0]) else None)  # its RL run
             title = f"{_letter(j)} {disturbance_label(dist)} disturbance"
             axes[0, j].set_title(title + (f"\n{rl_cell}" if rl_cell else ""))
             axes[-1, j].set_xlabel(LABELS["t"])
