@@ -10,16 +10,19 @@ a tuple, TD3's action noise object) into SB3's types. An agent's ``algorithm`` k
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
 #: The SB3 classes an agent's ``algorithm`` key may name.
 ALGORITHMS = ("TD3", "SAC")
 
 
-def algorithm_class(name: str = "TD3") -> type:
+def algorithm_class(name: str = "TD3") -> type[OffPolicyAlgorithm]:
     """The SB3 class ``name`` (an agent option's ``algorithm``, ``TD3`` when absent)."""
     import stable_baselines3  # noqa: PLC0415
 
