@@ -131,7 +131,8 @@ FIGURES: tuple[FigureSpec, ...] = (
                 seeds=SEEDS_0_9,
                 relax=(*_OBS_MEM, "disturbance"),  # other experiments: any training disturbance
             ),
-            _wagner_baseline("lqg", ("evaluations",)),  # its level on the same episodes
+            # its level on the same episodes, and its final-evaluation median
+            _wagner_baseline("lqg", ("evaluations", *_both("episodes", _WL))),
         ),
     ),
     FigureSpec(
@@ -185,6 +186,8 @@ FIGURES: tuple[FigureSpec, ...] = (
                 seeds=SEEDS_0_9,
                 relax=("memory",),
             ),
+            # the no-control and best-P reference levels
+            _viscous_baselines(("none", *P_AGENTS), PULSE_EPISODES),
         ),
     ),
     FigureSpec(

@@ -11,7 +11,9 @@
 - :func:`impulse_response`: one quantity of an output-feedback impulse response, with the
   control decisions (red ×) at t_k and the delayed lift samples they used (red ○ at t_{k−1});
 - :func:`vorticity` and :func:`plate`: a vorticity snapshot in body-centred wind-tunnel
-  coordinates and the plate at angle α.
+  coordinates and the plate at angle α; :func:`vorticity_colorbar`: its colour bar on a
+  symmetric-log axis, so that the paper's non-linear levels are spaced true to their values;
+- :func:`break_marks`: the diagonal marks of a broken y axis drawn as two axes.
 """
 
 from __future__ import annotations
@@ -27,7 +29,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.axes import Axes
-from matplotlib.ticker import FuncFormatter, MaxNLocator
+from matplotlib.colorbar import Colorbar
+from matplotlib.colors import ListedColormap, SymLogNorm, to_rgba
+from matplotlib.figure import Figure
+from matplotlib.ticker import FixedLocator, FuncFormatter, MaxNLocator, NullLocator
 from numpy.typing import ArrayLike
 
 from . import jones
@@ -45,6 +50,16 @@ VORTICITY_COLORS = (
     (0.40, 0.0, 0.05),
 )
 """Fill colours of the bands between consecutive levels (negative blue, positive red)."""
+VORTICITY_LINTHRESH = 3.0
+"""Where the colour bar's symmetric-log axis turns from linear (|ω| < 3, the unfilled band)
+to logarithmic."""
+VORTICITY_LINSCALE = (1 - 1 / 10) / np.log(10)
+"""Matplotlib's ``linscale`` that gives the linear part the slope of the logarithmic one at
+|ω| = 3 (the map is continuously differentiable): s(ω) = ω/(3 ln 10) for |ω| ≤ 3,
+sign(ω)(1/ln 10 + log₁₀(|ω|/3)) beyond."""
+
+BOX_NOTE = "box: quartiles, line: median, whiskers: min–max (all episodes)"
+"""What :func:`boxplot` draws, stated on every boxplot figure."""
 
 
 PAPER_WINDOW = 10
@@ -98,14 +113,16 @@ def training_curve(
     label: str | None = None,
     smooth: bool = True,
     shade: float = 0.15,
+    **line: Any,
 ) -> Axes:
-    """Line μ̃(step) and band μ̃ ± σ̃ from a frame with columns step, mean(_smooth), std(_smooth)."""
+    """Line μ̃(step) and band μ̃ ± σ̃ from a frame with columns step, mean(_smooth), std(_smooth);
+    ``line``: further line properties (marker, markevery)."""
     ax = _axis(ax)
     suffix = "_smooth" if smooth else ""
     x = curve["step"].to_numpy(float)
     y = curve[f"mean{suffix}"].to_numpy(float)
     s = curve[f"std{suffix}"].to_numpy(float)
-    ax.plot(x, y, color=color, linestyle=linestyle, label=label)
+    ax.plot(x, y, color=color, linestyle=linestyle, label=label, **line)
     ax.fill_between(x, y - s, y + s, color=color, alpha=shade, linewidth=0)
     return ax
 
@@ -145,6 +162,19 @@ def boxplot(
     return ax
 
 
+def break_marks(upper: Axes, lower: Axes, size: float = 0.012) -> None:
+    """Diagonal marks where a y axis drawn as two stacked axes (``upper`` above ``lower``)
+    is broken; the facing spines are hidden."""
+    upper.spines["bottom"].set_visible(False)
+    lower.spines["top"].set_visible(False)
+    upper.tick_params(axis="x", which="both", bottom=False)
+    for ax, y in ((upper, 0.0), (lower, 1.0)):
+        kw = {"transform": ax.transAxes, "color": BLACK, "clip_on": False, "linewidth": 0.8}
+        h = size * ax.figure.get_figheight() / ax.get_position().height / 4
+        for x in (0.0, 1.0):
+            ax.plot([x - size, x + size], [y - h, y + h], **kw)
+
+
 def robust_floor(
     samples: Sequence[np.ndarray], factor: float = 3.0, diverged: float = 6.0
 ) -> float:
@@ -166,21 +196,23 @@ def clip_low(
     ax: Axes | None = None,
     *,
     factor: float = 3.0,
+    top: float | None = None,
 ) -> Axes:
     """Keep far-out minima (an unstable policy) from flattening every box: the lower axis
     limit becomes max(min x, :func:`robust_floor`); each whisker cut there is marked with ▼
-    and its minimum written beside it, with the median too when the whole box is cut."""
+    and its minimum written beside it, with the median too when the whole box is cut.
+    ``top``: the upper axis limit (the lower part of a broken axis), else max x + margin."""
     ax = _axis(ax)
     finite = [np.asarray(x, float)[np.isfinite(x)] for x in samples]
     pairs = [(x, p) for x, p in zip(finite, positions, strict=True) if x.size]
     if not pairs:
         return ax
-    top = max(x.max() for x, _ in pairs)
+    high = max(x.max() for x, _ in pairs)
     floor = robust_floor([x for x, _ in pairs], factor)
     if min(x.min() for x, _ in pairs) >= floor:
         return ax
-    margin = 0.04 * (top - floor)
-    ax.set_ylim(floor - margin, top + margin)
+    margin = 0.04 * ((high if top is None else top) - floor)
+    ax.set_ylim(floor - margin, high + margin if top is None else top)
     for x, p in pairs:
         if x.min() < floor:
             text = f"min {x.min():.2g}"
@@ -302,7 +334,7 @@ def vorticity(
     lines (no control), then the plate at ``alpha[index]``."""
     ax = _axis(ax)
     x, y, omega = snapshot["x"], snapshot["y"], snapshot["omega"][index]
-    if filled:
+    if filled:  # one colour per band between levels; the scale is the colour bar's
         ax.contourf(x, y, omega, levels=list(levels), colors=list(VORTICITY_COLORS))
     else:
         ax.contour(x, y, omega, levels=list(levels), colors="k", linestyles=":", linewidths=0.5)
@@ -310,3 +342,50 @@ def vorticity(
         plate(float(snapshot["alpha"][index]), ax, color=plate_color)
     ax.set_aspect("equal")
     return ax
+
+
+def band_colormap(
+    levels: Sequence[float], colors: Sequence[Any], norm: SymLogNorm, n: int = 2048
+) -> ListedColormap:
+    """A colour map that is ``colors[i]`` wherever ``norm`` maps a value of the band
+    [levels[i], levels[i+1]): on a colour bar of ``norm`` the bands sit at their values."""
+    edges = norm(np.asarray(levels, float))
+    u = (np.arange(n) + 0.5) / n
+    band = np.clip(np.searchsorted(edges, u, side="right") - 1, 0, len(colors) - 1)
+    rgba = np.array([to_rgba(c) for c in colors])[band]
+    return ListedColormap(rgba)
+
+
+def vorticity_norm(
+    levels: Sequence[float] = VORTICITY_LEVELS, linthresh: float = VORTICITY_LINTHRESH
+) -> SymLogNorm:
+    """Symmetric-log map of ω over [levels[0], levels[-1]] (:data:`VORTICITY_LINSCALE`)."""
+    return SymLogNorm(
+        linthresh=linthresh,
+        linscale=VORTICITY_LINSCALE,
+        vmin=levels[0],
+        vmax=levels[-1],
+        base=10,
+    )
+
+
+def vorticity_colorbar(
+    fig: Figure,
+    axes: Any,
+    levels: Sequence[float] = VORTICITY_LEVELS,
+    colors: Sequence[Any] = VORTICITY_COLORS,
+    **kwargs: Any,
+) -> Colorbar:
+    """The colour bar of :func:`vorticity` on a symmetric-log axis: the band between two
+    levels is as tall as the levels are apart in s(ω) (:data:`VORTICITY_LINSCALE`), not one
+    equal bin per band; ticks at the levels."""
+    from matplotlib.cm import ScalarMappable
+
+    norm = vorticity_norm(levels)
+    mappable = ScalarMappable(norm=norm, cmap=band_colormap(levels, colors, norm))
+    bar = fig.colorbar(mappable, ax=axes, **kwargs)
+    bar.ax.yaxis.set_major_locator(FixedLocator(list(levels)))
+    bar.ax.yaxis.set_minor_locator(NullLocator())
+    bar.ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _p: f"{v:g}".replace("-", "−")))
+    bar.set_label(r"$\omega$ [$U/c$] (symmetric-log scale)")
+    return bar

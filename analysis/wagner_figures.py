@@ -6,15 +6,17 @@ files written (none when no row matches); it never raises on partial data.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
-from matplotlib.patches import ConnectionPatch
+from matplotlib.patches import ConnectionPatch, Patch
 
-from . import plots
+from . import counts, plots
 from .load import RunData
 from .metrics import best_seed, training_curve
 from .registry import Output, Selector, save
@@ -39,79 +41,248 @@ WAGNER_DISTURBANCES = ("smooth", "impulsive")
 RL_TRAINING = ("smooth", "impulsive", "mixed")
 PANEL = "({})"
 # checkpoint evaluations keep the lift limit on, for LQG too: on impulsive episodes LQG's
-# lift spikes end most of them early, so its level there is low (docs/model.md §4.4)
-LQG_LEVEL_LABEL = "LQG, same episodes & limits"
+# lift spikes end most of them early, so its level there is low (docs/model.md §4.4); its
+# final evaluation (no lift limit) is drawn beside it
+LQG_LEVEL_LABEL = "LQG, checkpoint episodes (mean)"
+LQG_FINAL_LABEL = "LQG, final evaluation (median)"
+LQG_CAPTION = (
+    "LQG: on the agents' checkpoint episodes with the lift limit (mean),"
+    "\nand on the final-evaluation episodes without it (median)"
+)
+LQG_LEVEL_STYLE = {"color": RED, "linestyle": ":", "linewidth": 1.0}
+LQG_FINAL_STYLE = {"color": (0.55, 0.0, 0.0), "linestyle": "-.", "linewidth": 0.8}
+UNTRAINED_LABEL = "before learning starts (untrained actor)"
+UNTRAINED_STYLE = {"facecolor": (0.0, 0.0, 0.0, 0.07), "edgecolor": "none"}
+OBS_MARKERS = {"no_wake": "o", "pressure": "s", "full_wake": "^"}
+STEP_RESPONSE_NOTE = "Jones' state space, computed in closed form: no runs (0 seeds, 0 episodes)"
 
 
 def _letter(i: int) -> str:
     return PANEL.format("abcdefgh"[i])
 
 
+def _columns(ev: pd.DataFrame) -> list[str]:
+    """Training disturbance of each panel column: the paper's first, then a user's own."""
+    trained = set(ev["disturbance"].unique())
+    return [d for d in WAGNER_DISTURBANCES if d in trained] + sorted(
+        trained - set(WAGNER_DISTURBANCES)
+    )
+
+
+def trained_limits(
+    curves: list[pd.DataFrame], after: float | None, pad: float = 0.06
+) -> tuple[float, float] | None:
+    """y range of the curves' line ± band (smoothed) at the checkpoints after step
+    ``after`` (learning's start), padded; None when nothing is left or ``after`` is None."""
+    if after is None:
+        return None
+    lo, hi = np.inf, -np.inf
+    for c in curves:
+        late = c[c["step"] > after]
+        if late.empty:
+            continue
+        m = late["mean_smooth"].to_numpy(float)
+        s = np.nan_to_num(late["std_smooth"].to_numpy(float))
+        lo, hi = min(lo, float(np.min(m - s))), max(hi, float(np.max(m + s)))
+    if not np.isfinite(lo):
+        return None
+    span = max(hi - lo, 1e-6)
+    return lo - pad * span, hi + pad * span
+
+
 def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
-    """Length and return vs steps, one column per training disturbance; colour = obs,
-    solid memory 1 / dashed memory 2; each seed evaluated on its training disturbance."""
+    """Episode length (all cells) and return (one row per memory) vs steps, one column per
+    training disturbance; colour and marker = obs, solid memory 1 / dashed memory 2.
+
+    Each return row holds the cells of one memory on its own y range: the checkpoints
+    before learning starts (shaded; the untrained actor) lie below it, so that curves
+    which reach the same level stay apart. Return panels carry LQG's mean on the same
+    checkpoint episodes under the same lift limit, and its median on the final-evaluation
+    episodes (no limit)."""
     ev = select(data.evaluations, "rl")
     ev = ev[ev["eval_disturbance"] == ev["disturbance"]]
-    trained = set(ev["disturbance"].unique())
-    columns = [d for d in WAGNER_DISTURBANCES if d in trained]
-    columns += sorted(trained - set(columns))  # a user's own disturbances, after the paper's
+    columns = _columns(ev)
     if not columns:
         return []
     window = plots.curve_window(ev)
+    memories = sorted(int(m) for m in ev["memory"].unique())
+    start = counts.learning_starts(list(ev["run"].unique()))
+    present = list(ev["obs"].unique())
+    lqg = select(data.evaluations, "lqg")
+    lqg_final = select(data.episodes, "lqg", columns)
+    rl_final = select(data.episodes, "rl", columns)
+    n_rows = 1 + len(memories)
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
-            2,
+            n_rows,
             len(columns),
             # one column: a little over half the text width, so that the legend fits
-            figsize=(TEXT_WIDTH * max(len(columns) / 2, 0.62), 3.6),
+            figsize=(TEXT_WIDTH * max(len(columns) / 2, 0.62), 1.5 + 1.2 * n_rows),
             squeeze=False,
             sharex="col",
             layout="constrained",
         )
-        handles = {}
+        legend = _Legend()
+        handles, seeds = legend.handles, legend.seeds
         for j, dist in enumerate(columns):
             rows = ev[ev["disturbance"] == dist]
-            present = list(ev["obs"].unique())
-            cells = rows.groupby(["obs", "memory"], sort=True)
-            for (obs, memory), cell in sorted(cells, key=lambda g: (obs_order(g[0][0]), g[0])):
-                color = obs_color(obs, present)
-                ls = MEMORY_LINESTYLES.get(int(memory), "-.")
-                label = f"{obs_label(obs)}, memory {int(memory)}"
-                for i, value in enumerate(("length", "return")):
-                    curve = training_curve(cell, value=value, window=window)
-                    plots.training_curve(curve, axes[i, j], color=color, linestyle=ls)
-                handles[label] = Line2D([], [], color=color, linestyle=ls)
-            level = _lqg_level(select(data.evaluations, "lqg"), dist)
-            if level is not None:  # the paper's LQG on the same episodes, same lift limit
-                axes[1, j].axhline(level, color=RED, linestyle=":", linewidth=1.0)
-                handles[LQG_LEVEL_LABEL] = Line2D([], [], color=RED, linestyle=":", linewidth=1.0)
-            axes[0, j].set_title(f"{_letter(j)} trained on {disturbance_label(dist)}")
-            axes[1, j].set_xlabel(LABELS["step"])
-            for i, value in enumerate(("length", "return")):
-                axes[i, j].set_ylabel(LABELS[value])
-                plots.step_axis(axes[i, j])
+            level = _lqg_level(lqg, dist)
+            final = _lqg_final(lqg_final, rl_final, dist)
+            for m_i, memory in enumerate(memories):
+                ax = axes[1 + m_i, j]
+                cells = rows[rows["memory"] == memory]
+                drawn = _memory_panel(ax, axes[0, j], cells, memory, window, present, legend)
+                _lqg_lines(ax, level, final, legend)
+                limits = trained_limits(drawn, start)
+                if limits is not None:
+                    ax.set_ylim(*limits)
+                _label_lqg(ax, level, final)
+                ax.set_ylabel(f"return,\nmemory {memory}")
+            if start is not None:
+                for ax in axes[:, j]:
+                    ax.axvspan(0, start, **UNTRAINED_STYLE)
+                handles[UNTRAINED_LABEL] = Patch(**UNTRAINED_STYLE)
+            axes[0, j].set_title(_curve_title(j, dist, level))
+            axes[0, j].set_ylabel(LABELS["length"])
+            axes[-1, j].set_xlabel(LABELS["step"])
+            for ax in axes[:, j]:
+                plots.step_axis(ax)
+        fig.align_ylabels(axes[:, 0])
+        texts = [f"{k} ({_seed_text(seeds[k])})" if k in seeds else k for k in handles]
+        caption = plots.curve_caption(window, narrow=len(columns) == 1)
+        caption += f"\n{counts.checkpoint_episodes(ev)}, lift limit on"
+        if any(k in handles for k in (LQG_LEVEL_LABEL, LQG_FINAL_LABEL)):
+            caption += "\n" + LQG_CAPTION
         fig.legend(
             handles.values(),
-            handles.keys(),
+            texts,
             loc="outside upper center",
             # one panel column (0.62 of the text width): two legend columns fit inside it
             ncols=min(3 if len(columns) > 1 else 2, len(handles)),
-            title=plots.curve_caption(window, narrow=len(columns) == 1),
+            title=caption,
             title_fontsize="x-small",
         )
         return save(fig, out, stem)
 
 
-def _lqg_level(lqg: pd.DataFrame, dist: str) -> float | None:
-    """LQG's mean return over the checkpoint-evaluation episodes of ``dist`` (the same
-    episode seeds as the agents'), or None without such rows."""
+@dataclass
+class _Legend:
+    """The training-curve legend as it is collected: entries and each cell's seeds."""
+
+    handles: dict[str, Any] = field(default_factory=dict)
+    seeds: dict[str, set[int]] = field(default_factory=dict)
+
+
+def _memory_panel(
+    ax, length_ax, cells: pd.DataFrame, memory: int, window: int, present: list, legend: _Legend
+) -> list[pd.DataFrame]:
+    """The return curves of one memory's cells on ``ax`` (their lengths on ``length_ax``),
+    colour and marker per obs; returns the return curves drawn."""
+    drawn = []
+    ordered = sorted(cells.groupby("obs"), key=lambda g: obs_order(g[0]))
+    every = max(1, cells["step"].nunique() // 8)
+    for i_obs, (obs, cell) in enumerate(ordered):
+        line = {
+            "color": obs_color(obs, present),
+            "linestyle": MEMORY_LINESTYLES.get(memory, "-."),
+            "marker": OBS_MARKERS.get(obs, "D"),
+            "markersize": 3,
+        }
+        # ≈ 8 markers per line, offset per obs so that they do not coincide
+        marks = {"markevery": (i_obs % every, every)}
+        plots.training_curve(
+            training_curve(cell, value="length", window=window), length_ax, **line, **marks
+        )
+        curve = training_curve(cell, value="return", window=window)
+        plots.training_curve(curve, ax, **line, **marks)
+        drawn.append(curve)
+        key = f"{obs_label(obs)}, memory {memory}"
+        legend.handles[key] = Line2D([], [], **line)
+        legend.seeds.setdefault(key, set()).add(counts.n_seeds(cell))
+    return drawn
+
+
+def _lqg_lines(ax, level: tuple | None, final: tuple | None, legend: _Legend) -> None:
+    if level is not None:  # the paper's LQG on the same episodes, same lift limit
+        ax.axhline(level[0], **LQG_LEVEL_STYLE)
+        legend.handles[LQG_LEVEL_LABEL] = Line2D([], [], **LQG_LEVEL_STYLE)
+    if final is not None:
+        ax.axhline(final[0], **LQG_FINAL_STYLE)
+        legend.handles[LQG_FINAL_LABEL] = Line2D([], [], **LQG_FINAL_STYLE)
+
+
+def _curve_title(j: int, dist: str, level: tuple | None) -> str:
+    """'(b) trained on impulsive', and how many of LQG's checkpoint episodes the lift
+    limit cut short there (why its level is low)."""
+    title = f"{_letter(j)} trained on {disturbance_label(dist)}"
+    if level is not None and level[1]:
+        title += f"\nLQG: {level[1]} of {level[2]} checkpoint episodes\ncut short by the lift limit"
+    return title
+
+
+def _seed_text(ns: set[int]) -> str:
+    lo, hi = min(ns), max(ns)
+    return f"{lo} seed{'s' if hi > 1 else ''}" if lo == hi else f"{lo}–{hi} seeds"
+
+
+def _lqg_level(lqg: pd.DataFrame, dist: str) -> tuple[float, int, int] | None:
+    """(mean return, episodes ended early, episodes) of LQG on the checkpoint-evaluation
+    episodes of ``dist`` (the same episode seeds as the agents', lift limit on), or None."""
     if lqg.empty:
         return None
     rows = lqg[lqg["eval_disturbance"] == dist]
-    return float(rows["return"].mean()) if len(rows) else None
+    if rows.empty:
+        return None
+    ended = int(rows["terminated"].astype(bool).sum()) if "terminated" in rows else 0
+    return float(rows["return"].mean()), ended, len(rows)
 
 
-def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple]]:
+def _lqg_final(lqg: pd.DataFrame, rl: pd.DataFrame, dist: str) -> tuple[float, int] | None:
+    """(median return, episodes) of LQG's final evaluation on ``dist`` (no lift limit),
+    over the episode seeds the figure's RL runs were finally evaluated on where they were,
+    else over all of LQG's; None without final LQG episodes."""
+    rows = lqg[lqg["label"] == dist] if len(lqg) else lqg
+    if rows.empty:
+        return None
+    seen = rl.loc[rl["label"] == dist, "episode_seed"] if len(rl) else rl
+    same = rows[rows["episode_seed"].isin(set(seen))] if len(seen) else rows
+    rows = same if len(same) else rows
+    return float(rows["return"].median()), len(rows)
+
+
+def _label_lqg(ax, level: tuple | None, final: tuple | None) -> None:
+    """Write the LQG values on their lines, at the right end of a return panel."""
+    box = {"facecolor": "white", "edgecolor": "none", "pad": 0.3, "alpha": 0.8}
+    common = {"transform": ax.get_yaxis_transform(), "ha": "right", "fontsize": 6, "bbox": box}
+    low, high = ax.get_ylim()
+    below = level is not None and final is not None and level[0] < final[0]
+    for value, text, style, va in (
+        (level, "LQG, checkpoints: {:.1f}", LQG_LEVEL_STYLE, "top" if below else "bottom"),
+        (
+            final,
+            "LQG, final median: {:.1f} ({} ep.)",
+            LQG_FINAL_STYLE,
+            "bottom" if below else "top",
+        ),
+    ):
+        if value is None:
+            continue
+        words = text.format(value[0], value[-1])
+        if low <= value[0] <= high:
+            ax.text(0.99, value[0], words, va=va, color=style["color"], **common)
+        else:  # off the panel (its range is the trained agents'): say where
+            where = low if value[0] < low else high
+            words += " (below)" if value[0] < low else " (above)"
+            edge = "bottom" if value[0] < low else "top"
+            y_off = 0.5 if va == "top" else 1.2  # the two labels on separate lines
+            ax.annotate(
+                words, (0.99, where), xycoords=common["transform"], textcoords="offset fontsize",
+                xytext=(0, y_off if edge == "bottom" else -y_off), ha="right",
+                va=edge, fontsize=6, color=style["color"], bbox=box,
+            )  # fmt: skip
+
+
+def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple, bool]]:
     groups = []
     several = rl[["obs", "memory"]].drop_duplicates().shape[0] > 1
     for dist in RL_TRAINING:
@@ -119,38 +290,111 @@ def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple]]:
             text = f"RL trained on\n{disturbance_label(dist)}"
             if several:
                 text += f"\n({obs_label(obs)}, m{int(memory)})"
-            groups.append((text, rows, obs_color(obs)))
+            groups.append((text, rows, obs_color(obs), True))
     return groups
+
+
+BREAK_BELOW = 0.6
+"""The boxplot axis is broken when the controllers' range would fill less than this
+fraction of one axis holding every box."""
+
+
+def controller_floor(samples: list[np.ndarray], factor: float = 2.0) -> float:
+    """Lower limit of the controllers' panel: the lowest minimum among the controllers'
+    samples that lies above :func:`plots.robust_floor` (``factor``), so that one diverged
+    episode does not set it while every other whisker stays whole."""
+    floor = plots.robust_floor(samples, factor)
+    mins = [x.min() for x in samples if x.min() >= floor]
+    return float(min(mins)) if mins else floor
+
+
+def _box_groups(data: RunData, select: Selector) -> list[tuple[str, pd.DataFrame, tuple, bool]]:
+    """(label, rows, colour, is RL) per box group: no control, LQG, the RL cells."""
+    groups = []
+    for role, agent in (("none", "none"), ("lqg", "lqg")):
+        rows = select(data.episodes, role, WAGNER_DISTURBANCES)
+        if len(rows):
+            groups.append((agent_label(agent), rows, agent_style(agent)["color"], False))
+    return groups + _rl_groups(select(data.episodes, "rl", WAGNER_DISTURBANCES))
+
+
+def _box_series(groups: list) -> list[tuple[float, np.ndarray, tuple, str, bool]]:
+    """(position, finite returns, colour, line style, is a controller) per box."""
+    series = []
+    for i, (_, rows, color, _rl) in enumerate(groups):
+        for d, dx in zip(WAGNER_DISTURBANCES, (-0.2, 0.2), strict=True):
+            x = rows.loc[rows["label"] == d, "return"].to_numpy(float)
+            x = x[np.isfinite(x)]
+            controller = not (rows["agent"] == "none").all()
+            if x.size:
+                series.append((i + dx, x, color, WAGNER_DISTURBANCE_LINESTYLES[d], controller))
+    return series
+
+
+def _broken_limits(series: list) -> tuple[float, float, float] | None:
+    """(top, controllers' floor, floor of all) when the axis should break, else None."""
+    every = [x for _, x, *_ in series]
+    ctrl = [x for _, x, _, _, controller in series if controller]
+    if not ctrl:
+        return None
+    top = max(x.max() for x in every)
+    low_all = max(min(x.min() for x in every), plots.robust_floor(every))
+    low_ctrl = controller_floor(ctrl)
+    return (top, low_ctrl, low_all) if (top - low_ctrl) < BREAK_BELOW * (top - low_all) else None
+
+
+def _set_broken(upper, lower, every: list, positions: list, limits: tuple) -> None:
+    """The controllers' range above, the rest below (far-out minima cut and marked)."""
+    top, low_ctrl, low_all = limits
+    margin = 0.04 * (top - low_ctrl)
+    upper.set_ylim(low_ctrl - margin, top + margin)
+    if min(x.min() for x in every) < plots.robust_floor(every):
+        plots.clip_low(every, positions, lower, top=low_ctrl - margin)  # marks the cuts
+    else:
+        lower.set_ylim(low_all - 0.04 * (low_ctrl - low_all), low_ctrl - margin)
+    plots.break_marks(upper, lower)
+    lower.set_ylabel("return\n(no control)")
 
 
 def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
     """Returns of final episodes on smooth (solid) and impulsive (dotted) disturbances: no
-    control, LQG, and RL trained on smooth / impulsive / mixed; whiskers at min and max."""
+    control, LQG, and RL trained on smooth / impulsive / mixed; whiskers at min and max.
+
+    When no control's far lower returns would squeeze the controllers' boxes (their range
+    under :data:`BREAK_BELOW` of the axis), the y axis is broken: the upper panel holds the
+    controllers' range, the lower one the rest of no control's (and any diverged
+    episode, cut and marked by :func:`plots.clip_low`)."""
     labels = WAGNER_DISTURBANCES
-    groups = []
-    for role, agent in (("none", "none"), ("lqg", "lqg")):
-        rows = select(data.episodes, role, labels)
-        if len(rows):
-            groups.append((agent_label(agent), rows, agent_style(agent)["color"]))
-    rl = select(data.episodes, "rl", labels)
-    groups += _rl_groups(rl)
+    groups = _box_groups(data, select)
     if not groups:
         return []
+    series = _box_series(groups)
+    ticks = [
+        f"{text}\n{counts.final_counts_by_label(rows, labels, seeds=is_rl, sep=chr(10))}"
+        for text, rows, _, is_rl in groups
+    ]
+    every, positions = [x for _, x, *_ in series], [pos for pos, *_ in series]
+    limits = _broken_limits(series)
     with plt.rc_context(PAPER_RC):
-        fig, ax = plt.subplots(figsize=(TEXT_WIDTH, 2.6), layout="constrained")
-        every, where = [], []
-        for i, (_, rows, color) in enumerate(groups):
-            samples = [rows.loc[rows["label"] == d, "return"].to_numpy() for d in labels]
-            every += samples
-            where += [i - 0.2, i + 0.2]
-            styles = [WAGNER_DISTURBANCE_LINESTYLES[d] for d in labels]
-            plots.boxplot(
-                samples, [i - 0.2, i + 0.2], ax, colors=[color] * 2, linestyles=styles, width=0.32
-            )
-        plots.clip_low(every, where, ax)
-        ax.set_xticks(range(len(groups)), [g[0] for g in groups])
-        ax.set_xlim(-0.6, len(groups) - 0.4)
-        ax.set_ylabel(LABELS["return"])
+        if limits is not None:
+            fig, (upper, lower) = plt.subplots(
+                2, 1, figsize=(TEXT_WIDTH, 3.4), sharex=True, height_ratios=(2.6, 1.0),
+                layout="constrained",
+            )  # fmt: skip
+            fig.get_layout_engine().set(h_pad=0.01, hspace=0.0)
+        else:
+            fig, upper = plt.subplots(figsize=(TEXT_WIDTH, 2.8), layout="constrained")
+            lower = upper
+        for ax in {upper, lower}:
+            for pos, x, color, ls, _ in series:
+                plots.boxplot([x], [pos], ax, colors=[color], linestyles=[ls], width=0.32)
+        if limits is not None:
+            _set_broken(upper, lower, every, positions, limits)
+        else:
+            plots.clip_low(every, positions, upper)
+        lower.set_xticks(range(len(groups)), ticks)
+        lower.set_xlim(-0.6, len(groups) - 0.4)
+        upper.set_ylabel(LABELS["return"])
         fig.legend(
             [
                 Line2D([], [], color=BLACK, linestyle=WAGNER_DISTURBANCE_LINESTYLES[d])
@@ -159,6 +403,10 @@ def draw_boxplots(data: RunData, select: Selector, out: Output, stem: str) -> li
             [f"{d} episodes" for d in labels],
             loc="outside upper center",
             ncols=2,
+            title=plots.BOX_NOTE
+            + "\nunder each controller: seeds × final episodes of each type"
+            + ("; y axis broken below the controllers' range" if limits else ""),
+            title_fontsize="x-small",
         )
         return save(fig, out, stem)
 
@@ -188,48 +436,120 @@ def best_rl_series(
     return series[series["run"] == best[0]] if best else series.iloc[:0]
 
 
-def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
-    """ḧ, α̈, c_L vs t of one smooth and one impulsive episode: no control, LQG, best RL (the
-    best seed trained on that disturbance; for a non-canonical experiment without such
-    cells, the best seed of any training)."""
+def impulse_window(series: pd.DataFrame, width: float = 4.0) -> tuple[float, float] | None:
+    """A window of ``width`` convective times around the event with the largest lift
+    response: from 0.5 before the last onset of ḧ (a change to a non-zero value) at or
+    before the peak |c_L|; None when ḧ never turns on."""
+    t = series["t"].to_numpy(float)
+    h = series["h_ddot"].fillna(0).to_numpy(float)
+    c_l = series["c_L"].fillna(0).to_numpy(float)
+    changes = np.flatnonzero(np.diff(h) != 0) + 1
+    changes = changes[h[changes] != 0]  # onsets: ḧ becomes (another) non-zero value
+    if not changes.size or len(t) < 2:
+        return None
+    peak = int(np.argmax(np.abs(c_l)))
+    before = changes[changes <= peak]
+    k = int(before[-1] if before.size else changes[0])
+    t0 = max(float(t[0]), float(t[k]) - 0.5)
+    return t0, min(float(t[-1]), t0 + width)
+
+
+def _episode_columns(data: RunData, select: Selector) -> list[tuple]:
+    """(disturbance, [(agent, series)], seeds compared for the best RL, zoom window | None)
+    per column: smooth, impulsive, then the zoom on the impulsive episode."""
     columns = []
     for dist in WAGNER_DISTURBANCES:
         lines = [(agent, select(data.series, agent, [dist])) for agent in ("none", "lqg")]
+        ep = select(data.episodes, "rl", [dist])
         rl = best_rl_series(data, select, "rl", dist, train=dist)
         if rl.empty and select.name is not None:  # a smoke sweep may train on one kind only
             rl = best_rl_series(data, select, "rl", dist)
+        else:
+            ep = ep[ep["disturbance"] == dist]
+        compared = counts.n_seeds(ep[ep["cell"].isin(set(rl["cell"]))]) if len(rl) else 0
         lines.append(("td3", rl))
         lines = [(a, s) for a, s in lines if len(s)]
         if lines:
-            columns.append((dist, lines))
+            columns.append((dist, lines, compared, None))
+    for dist, lines, compared, _ in list(columns):
+        if dist == "impulsive":
+            seed = lines[0][1]["episode_seed"].min()
+            window = impulse_window(_episode(lines[0][1], seed))
+            if window is not None:
+                columns.append((dist, lines, compared, window))
+    return columns
+
+
+def _episode_column(axes, j: int, column: tuple, zoom_of: int | None) -> None:
+    """Column ``j``: ḧ, then α̈ and c_L of each controller; a zoom column takes the window
+    of its episode, and the whole-episode column ``zoom_of`` shades it."""
+    dist, lines, compared, window = column
+    seed = lines[0][1]["episode_seed"].min()
+    disturbance = _episode(lines[0][1], seed)
+    plots.time_series(disturbance, "h_ddot", axes[0, j], color=BLACK)
+    for agent, series in lines:
+        ep = _episode(series, seed)
+        style = agent_style(agent)
+        for i, q in ((1, "alpha_ddot"), (2, "c_L")):
+            plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
+    if window is not None and zoom_of is not None:
+        axes[0, j].set_xlim(*window)
+        for ax in axes[:, j]:
+            _fit_y(ax, *window)
+        for ax in axes[:, zoom_of]:  # where the zoom lies in the whole episode
+            ax.axvspan(*window, facecolor=(0, 0, 0, 0.08), edgecolor="none")
+        title = (
+            f"{_letter(j)} zoom on {_letter(zoom_of)} (shaded there):\n"
+            f"$t$ = {window[0]:.1f} … {window[1]:.1f}"
+        )
+    else:
+        rl_cell = rl_cell_label(dict(lines).get("td3"))  # which RL run it shows
+        if rl_cell and compared:
+            rl_cell += f" (best of {compared})"
+        title = f"{_letter(j)} {disturbance_label(dist)} disturbance, 1 episode"
+        title += f"\n{rl_cell}" if rl_cell else ""
+    axes[0, j].set_title(title)
+    axes[-1, j].set_xlabel(LABELS["t"])
+
+
+def draw_episodes(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
+    """ḧ, α̈, c_L vs t of one smooth and one impulsive episode: no control, LQG, best RL (the
+    best seed trained on that disturbance; for a non-canonical experiment without such
+    cells, the best seed of any training); a third column zooms on the impulsive episode's
+    strongest event."""
+    columns = _episode_columns(data, select)
     if not columns:
         return []
-    quantities = ("h_ddot", "alpha_ddot", "c_L")
     with plt.rc_context(PAPER_RC):
         fig, axes = plt.subplots(
             3,
             len(columns),
-            figsize=(TEXT_WIDTH * len(columns) / 2, 4.2),
+            figsize=(TEXT_WIDTH * min(len(columns) / 2, 1.3), 4.4),
             squeeze=False,
-            sharex=True,
+            sharex="col",
             layout="constrained",
         )
-        for j, (dist, lines) in enumerate(columns):
-            seed = lines[0][1]["episode_seed"].min()
-            disturbance = _episode(lines[0][1], seed)
-            plots.time_series(disturbance, "h_ddot", axes[0, j], color=BLACK)
-            for agent, series in lines:
-                ep = _episode(series, seed)
-                style = agent_style(agent)
-                for i, q in enumerate(quantities[1:], start=1):
-                    plots.time_series(ep, q, axes[i, j], label=agent_label(agent), **style)
-            rl_cell = rl_cell_label(dict(lines).get("td3"))  # which RL run this column shows
-            title = f"{_letter(j)} {disturbance_label(dist)} disturbance"
-            axes[0, j].set_title(title + (f"\n{rl_cell}" if rl_cell else ""))
-            axes[-1, j].set_xlabel(LABELS["t"])
+        zoom_of = next(
+            (j for j, c in enumerate(columns) if c[0] == "impulsive" and c[3] is None), None
+        )
+        for j, column in enumerate(columns):
+            _episode_column(axes, j, column, zoom_of)
         handles, texts = axes[-1, 0].get_legend_handles_labels()
         fig.legend(handles, texts, loc="outside upper center", ncols=len(texts))
         return save(fig, out, stem)
+
+
+def _fit_y(ax, t0: float, t1: float, pad: float = 0.08) -> None:
+    """y limits of the lines' values at t0 ≤ t ≤ t1 (a zoomed panel), padded."""
+    lo, hi = np.inf, -np.inf
+    for line in ax.get_lines():
+        x, y = (np.asarray(v, float) for v in line.get_data())
+        keep = (x >= t0 - 1e-9) & (x <= t1 + 1e-9) & np.isfinite(y)
+        if keep.any():
+            lo, hi = min(lo, y[keep].min()), max(hi, y[keep].max())
+    if np.isfinite(lo):
+        span = max(hi - lo, 1e-9)
+        ax.set_ylim(lo - pad * span, hi + pad * span)
 
 
 def draw_step_response(data: RunData, select: Selector, out: Output, stem: str) -> list[Path]:
@@ -239,6 +559,7 @@ def draw_step_response(data: RunData, select: Selector, out: Output, stem: str) 
         for ax, q in zip(axes, ("c_L_cir", "x1", "x2"), strict=True):
             plots.step_response(q, ax)
         axes[0].legend(loc="lower right")
+        fig.suptitle(STEP_RESPONSE_NOTE, fontsize="small")
         return save(fig, out, stem)
 
 
@@ -263,6 +584,7 @@ def draw_impulse_response(data: RunData, select: Selector, out: Output, stem: st
         _connect_delay(ep, k0 + 1, axes[0], axes[1])
         handles = [h for ax in axes[:2] for h in ax.get_legend_handles_labels()[0]]
         fig.legend(handles, [h.get_label() for h in handles], loc="outside upper center")
+        axes[0].set_title("LQG (the paper's K(z)), 1 episode:\n" + r"one impulse of $\ddot{h}$")
         axes[-1].set_xlabel(LABELS["t"])
         return save(fig, out, stem)
 

@@ -15,6 +15,7 @@ import pandas as pd
 import yaml
 
 N_CHECKPOINTS = 12
+LEARNING_STARTS = 10_000
 EVAL_EPISODES = 10
 OBS_OFFSET = {"no_wake": 0.0, "pressure": 10.0, "full_wake": 15.0}
 AGENT_LEVEL = {"none": 60.0, "lqg": 150.0}
@@ -64,6 +65,8 @@ def write_run(
     }
     if config:
         doc = {"cell": cell, "env": {"_target_": "somewhere.Env"}, "seed": seed}
+        if agent == "td3":  # the first checkpoint (step 10 000) evaluates the untrained actor
+            doc["agent"] = {"_target_": "somewhere.TD3", "learning_starts": LEARNING_STARTS}
         if solver is not None:
             doc["env"]["kwargs"] = {"solver": dict(solver)}
         (d / "config.yaml").write_text(yaml.safe_dump(doc))

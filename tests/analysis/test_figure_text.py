@@ -86,7 +86,8 @@ def test_training_curve_figures_state_line_band_and_smoothing(run_data, tmp_path
                 plt.Figure.legend = orig
             # the fixture has 12 checkpoints: no smoothing
             window = plots.curve_window(run_data.evaluations)
-            assert files and plots.curve_caption(window) in captured, spec.name
+            caption = plots.curve_caption(window)
+            assert files and any(caption in (t or "") for t in captured), spec.name
 
 
 def test_rl_cell_label_names_training_obs_memory_seed():
@@ -115,7 +116,10 @@ def test_episode_figures_name_the_rl_cell(run_data, tmp_path):
                 assert spec.draw(run_data, figures.Selector(spec.roles), tmp_path, spec.name)
             finally:
                 plt.Axes.set_title = orig
-            assert any("\nRL: trained on" in t and "seed" in t for t in titles), spec.name
+            if spec.name == "viscous_vorticity":  # one column per observation set
+                assert any("RL no wake info, seed" in t for t in titles), titles
+            else:
+                assert any("\nRL: trained on" in t and "seed" in t for t in titles), spec.name
             # the column titles, as drawn, do not run into each other
             renderer = FigureCanvasAgg(texts[0].get_figure()).get_renderer()
             boxes = sorted((t.get_window_extent(renderer) for t in texts), key=lambda b: b.x0)

@@ -58,8 +58,9 @@ def test_missing_cells_and_commands(run_tree, tmp_path):
     assert [text for _, text in gaps] == [
         "wagner_curves: env=wagner agent=td3 disturbance=smooth obs=pressure memory=2: "
         "seeds 4-5 (evaluations.csv)",
-        # the LQG level drawn on the return panels comes from the baselines' evaluations
-        "wagner_baselines: env=wagner agent=lqg: any seed (evaluations.csv)",
+        # the LQG levels drawn on the return panels: the baselines' evaluations and finals
+        "wagner_baselines: env=wagner agent=lqg: any seed (evaluations.csv, "
+        "final/smooth/episodes.csv, final/impulsive/episodes.csv)",
     ]
     assert gaps[0][0].command == "python -m sweep.launch experiment=wagner_curves -m seed=0-9"
     assert gaps[1][0].command == "python -m sweep.launch experiment=wagner_baselines -m"
@@ -77,10 +78,12 @@ def test_missing_cells_and_commands(run_tree, tmp_path):
         "python -m sweep.launch experiment=wagner_boxplots -m seed=0-9",
     ]
     lines, _ = figures._summarize(spec["viscous_training_curves"].needs, data)
-    assert lines == [
+    assert lines[0] == (
         "viscous_curves: env=viscous agent=td3 disturbance∈{one_pulse,two_pulses} "
         "obs∈{no_wake,pressure} memory=4 (4 cells): seeds 0-9 (evaluations.csv)"
-    ]
+    )
+    # and the baselines of the reference levels
+    assert len(lines) == 2 and lines[1].startswith("viscous_baselines: env=viscous agent∈")
 
 
 def test_selector_canonical_and_relaxed(run_data):
