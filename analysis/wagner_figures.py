@@ -70,10 +70,15 @@ def _columns(ev: pd.DataFrame) -> list[str]:
 
 
 def trained_limits(
-    curves: list[pd.DataFrame], after: float | None, pad: float = 0.06
+    curves: list[pd.DataFrame],
+    after: float | None,
+    pad: float = 0.06,
+    levels: tuple[float, ...] = (),
 ) -> tuple[float, float] | None:
     """y range of the curves' line ± band (smoothed) at the checkpoints after step
-    ``after`` (learning's start), padded; None when nothing is left or ``after`` is None."""
+    ``after`` (learning's start), widened to each of ``levels`` (reference lines) that lies
+    within max(range, 10 % of the level) of it, padded; None when nothing is left or
+    ``after`` is None."""
     if after is None:
         return None
     lo, hi = np.inf, -np.inf
@@ -86,6 +91,10 @@ def trained_limits(
         lo, hi = min(lo, float(np.min(m - s))), max(hi, float(np.max(m + s)))
     if not np.isfinite(lo):
         return None
+    span = max(hi - lo, 1e-6)
+    for v in levels:
+        if max(lo - v, v - hi) <= max(span, 0.1 * abs(v)):
+            lo, hi = min(lo, v), max(hi, v)
     span = max(hi - lo, 1e-6)
     return lo - pad * span, hi + pad * span
 
@@ -133,7 +142,8 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                 cells = rows[rows["memory"] == memory]
                 drawn = _memory_panel(ax, axes[0, j], cells, memory, window, present, legend)
                 _lqg_lines(ax, level, final, legend)
-                limits = trained_limits(drawn, start)
+                near = tuple(v[0] for v in (level, final) if v is not None)
+                limits = trained_limits(drawn, start, levels=near)
                 if limits is not None:
                     ax.set_ylim(*limits)
                 _label_lqg(ax, level, final)
@@ -274,7 +284,7 @@ def _label_lqg(ax, level: tuple | None, final: tuple | None) -> None:
             where = low if value[0] < low else high
             words += " (below)" if value[0] < low else " (above)"
             edge = "bottom" if value[0] < low else "top"
-            y_off = 0.5 if va == "top" else 1.2  # the two labels on separate lines
+            y_off = 0.2 if va == "top" else 1.5  # the two labels on separate lines
             ax.annotate(
                 words, (0.99, where), xycoords=common["transform"], textcoords="offset fontsize",
                 xytext=(0, y_off if edge == "bottom" else -y_off), ha="right",

@@ -200,6 +200,9 @@ def test_trained_limits_leave_the_untrained_checkpoint_out():
     low, high = wf.trained_limits([curve], after=5)
     assert 160 < low < 169 and 179 < high < 185
     assert wf.trained_limits([curve], after=None) is None
+    # a reference level close by widens the range; one far off (77 against 170s) does not
+    assert wf.trained_limits([curve], after=5, levels=(165.0,))[0] < 165
+    assert wf.trained_limits([curve], after=5, levels=(77.0,)) == (low, high)
 
 
 def test_impulsive_episode_is_zoomed(drawn):
