@@ -125,8 +125,8 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
         fig, axes = plt.subplots(
             n_rows,
             len(columns),
-            # one column: a little over half the text width, so that the legend fits
-            figsize=(TEXT_WIDTH * max(len(columns) / 2, 0.62), 1.5 + 1.2 * n_rows),
+            # one column: 0.85 of the text width, so that the two-column legend fits
+            figsize=(TEXT_WIDTH * max(len(columns) / 2, 0.85), 1.5 + 1.2 * n_rows),
             squeeze=False,
             sharex="col",
             layout="constrained",

@@ -171,7 +171,7 @@ def test_training_curves_carry_the_lqg_level_of_the_same_episodes(run_data, tmp_
     lqg = select(run_data.evaluations, "lqg")
     smooth = lqg[lqg["eval_disturbance"] == "smooth"]["return"]
     assert len(smooth) > 0
-    assert wf._lqg_level(lqg, "smooth") == pytest.approx(float(smooth.mean()))
+    assert wf._lqg_level(lqg, "smooth")[0] == pytest.approx(float(smooth.mean()))
     assert wf._lqg_level(lqg.iloc[:0], "smooth") is None
     lines_of = lambda fig: [ax.get_lines() for ax in fig.axes]  # noqa: E731
     drawn = _draw_curves(run_data, select, tmp_path, lines_of)
