@@ -149,7 +149,8 @@ FIGURES: tuple[FigureSpec, ...] = (
                 relax=(*_OBS_MEM, "disturbance"),  # other experiments: any training disturbance
                 widen=_ANY_RL,
             ),
-            _wagner_baseline("lqg", ("evaluations",)),  # its level on the same episodes
+            # its level on the same episodes, and its final-evaluation median
+            _wagner_baseline("lqg", ("evaluations", *_both("episodes", _WL))),
         ),
     ),
     FigureSpec(
@@ -204,6 +205,8 @@ FIGURES: tuple[FigureSpec, ...] = (
                 relax=("memory",),
                 widen=_ANY_RL,
             ),
+            # the no-control and best-P reference levels
+            _viscous_baselines(("none", *P_AGENTS), PULSE_EPISODES),
         ),
     ),
     FigureSpec(
