@@ -31,10 +31,10 @@ from .style import (
     agent_label,
     agent_style,
     disturbance_label,
-    obs_color,
     obs_label,
     obs_order,
     rl_cell_label,
+    rl_color,
     rl_name,
     rl_order,
 )
@@ -191,11 +191,14 @@ def _memory_panel(
     """The return curves of one memory's cells on ``ax`` (their lengths on ``length_ax``),
     colour and marker per obs; returns the return curves drawn."""
     drawn = []
-    ordered = sorted(cells.groupby("obs"), key=lambda g: obs_order(g[0]))
+    ordered = sorted(
+        cells.groupby(["agent", "obs"]), key=lambda g: (rl_order(g[0][0]), obs_order(g[0][1]))
+    )
+    agents = cells["agent"].nunique() > 1  # e.g. TD3 and SAC: named, SAC a darker shade
     every = max(1, cells["step"].nunique() // 8)
-    for i_obs, (obs, cell) in enumerate(ordered):
+    for i_obs, ((agent, obs), cell) in enumerate(ordered):
         line: dict[str, Any] = {
-            "color": obs_color(obs, present),
+            "color": rl_color(agent, obs, present, agents),
             "linestyle": MEMORY_LINESTYLES.get(memory, "-."),
             "marker": OBS_MARKERS.get(obs, "D"),
             "markersize": 3,
@@ -209,6 +212,8 @@ def _memory_panel(
         plots.training_curve(curve, ax, **line, **marks)
         drawn.append(curve)
         key = f"{obs_label(obs)}, memory {memory}"
+        if agents:
+            key = f"{rl_name(agent)}, {key}"
         legend.handles[key] = Line2D([], [], **line)
         legend.seeds.setdefault(key, set()).add(counts.n_seeds(cell))
     return drawn
@@ -297,13 +302,14 @@ def _label_lqg(ax, level: tuple | None, final: tuple | None) -> None:
 def _rl_groups(rl: pd.DataFrame) -> list[tuple[str, pd.DataFrame, tuple, bool]]:
     groups = []
     several = rl[["obs", "memory"]].drop_duplicates().shape[0] > 1
+    agents = rl["agent"].nunique() > 1  # e.g. TD3 and SAC: SAC's boxes a darker shade
     for dist in RL_TRAINING:
         cells = rl[rl["disturbance"] == dist].groupby(["agent", "obs", "memory"])
         for (agent, obs, memory), rows in sorted(cells, key=lambda g: rl_order(g[0][0])):
             text = f"{rl_name(agent)} trained on\n{disturbance_label(dist)}"
             if several:
                 text += f"\n({obs_label(obs)}, m{int(memory)})"
-            groups.append((text, rows, obs_color(obs), True))
+            groups.append((text, rows, rl_color(agent, obs, (), agents), True))
     return groups
 
 

@@ -69,8 +69,10 @@ def test_boxplot_groups_name_each_agent(study):
 
 def test_viscous_controllers_do_not_take_sac_for_a_baseline(study):
     ep = study.episodes.copy()
-    texts = [t for t, _, _ in vf._controllers(ep)]
-    assert texts == ["RL\nfull wake", "SAC\nfull wake"]  # no SAC box among the baselines
+    groups = vf._controllers(ep)
+    learnt = [(t.split()[0], is_rl) for t, _, _, is_rl in groups]
+    assert learnt == [("RL", True), ("SAC", True)]  # no SAC box among the baselines
+    assert all("trained on" in t for t, *_ in groups)
 
 
 def test_named_experiment_draws_both_agents_in_one_curve_figure(study, tmp_path):
@@ -89,4 +91,5 @@ def test_named_experiment_draws_both_agents_in_one_curve_figure(study, tmp_path)
     drawn = {p.name for p in tmp_path.glob("*.png")}
     assert {f"{NAME}_wagner_training_curves.png", f"{NAME}_wagner_boxplots.png"} <= drawn
     curves = [t for t in legends if any("memory" in s for s in t)]
-    assert ["RL, full wake, memory 2", "SAC, full wake, memory 2"] in [c[:2] for c in curves]
+    names = [[t.split(" (")[0] for t in c[:2]] for c in curves]
+    assert ["RL, full wake, memory 2", "SAC, full wake, memory 2"] in names

@@ -114,6 +114,8 @@ def check(command: str, runs: Path, every_job: bool = True) -> None:
             return
         jobs = launch.hoist_multirun(launch.expand_ranges(args)) if every_job else first_job(args)
         preflight([*jobs, f"runs_dir={runs}"], launch.CONF_DIR)
+    elif module == "sweep.evaluate" and args[:1] == ["transfer"]:
+        evaluate.parse_transfer(args[1:])
     elif module == "sweep.evaluate":
         evaluate.parse_args(args)
         out = io.StringIO()
