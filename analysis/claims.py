@@ -91,7 +91,7 @@ def _pending(open_runs: list[Run]) -> str:
     if not open_runs:
         return ""
     parts = [
-        f"seed {r.cell.get('seed')} at {r.status.get('steps', '?')}/"
+        f"{r.cell.get('obs')} seed {r.cell.get('seed')} at {r.status.get('steps', '?')}/"
         f"{r.status.get('total_steps', r.cell.get('total_steps', '?'))} steps"
         for r in sorted(open_runs, key=lambda r: (str(r.cell.get("obs")), r.cell.get("seed") or 0))
     ]

@@ -1,0 +1,8 @@
+- agent=p100
+- experiment=viscous_baselines
+- name=headline_table
+- runs_dir=/work/main/runs/headline
+- env.kwargs.backend=torch
+- env.kwargs.dtype=float32
+- progress=log
+- final_evals=[{disturbance:representative,episodes:1,series:1,vorticity:True},{disturbance:extreme,episodes:1,series:1,vorticity:True}]

@@ -1,0 +1,7 @@
+- experiment=wagner_boxplots
+- name=popstudy_sb3
+- scale=quick
+- disturbance=smooth
+- seed=2
+- runs_dir=/work/main/runs/popstudy
+- progress=log
