@@ -192,7 +192,7 @@ engine:
   threads: 0
 seed: 0
 name: headline
-runs_dir: /work/main/runs/headline
+runs_dir: runs/headline
 total_steps: 100000
 torch_threads: 1
 keep_every: 100000

@@ -171,7 +171,7 @@ engine:
   threads: 0
 seed: 0
 name: headline_table
-runs_dir: /work/main/runs/headline
+runs_dir: runs/headline
 total_steps: 500000
 torch_threads: 1
 keep_every: 100000

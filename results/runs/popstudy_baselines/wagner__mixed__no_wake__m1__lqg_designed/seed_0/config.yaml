@@ -119,7 +119,7 @@ engine:
   threads: 0
 seed: 0
 name: popstudy_baselines
-runs_dir: /work/main/runs/popstudy
+runs_dir: runs/popstudy
 total_steps: 1000000
 torch_threads: 1
 keep_every: 100000

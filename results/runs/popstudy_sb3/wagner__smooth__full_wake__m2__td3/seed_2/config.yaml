@@ -130,7 +130,7 @@ engine:
   threads: 0
 seed: 2
 name: popstudy_sb3
-runs_dir: /work/main/runs/popstudy
+runs_dir: runs/popstudy
 total_steps: 50000
 torch_threads: 1
 keep_every: 100000

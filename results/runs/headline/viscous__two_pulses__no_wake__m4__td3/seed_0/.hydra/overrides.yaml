@@ -6,7 +6,7 @@
 - disturbance=two_pulses
 - obs=no_wake
 - seed=0
-- runs_dir=/work/main/runs/headline
+- runs_dir=runs/headline
 - env.kwargs.backend=torch
 - env.kwargs.dtype=float32
 - progress=log

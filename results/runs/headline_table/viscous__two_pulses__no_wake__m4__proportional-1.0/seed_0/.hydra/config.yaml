@@ -133,7 +133,7 @@ engine:
   threads: 0
 seed: 0
 name: headline_table
-runs_dir: /work/main/runs/headline
+runs_dir: runs/headline
 total_steps: ${env.budget.${scale.name}.total_steps}
 torch_threads: 1
 keep_every: 100000

@@ -1,7 +1,7 @@
 - agent=p100
 - experiment=viscous_baselines
 - name=headline_table
-- runs_dir=/work/main/runs/headline
+- runs_dir=runs/headline
 - env.kwargs.backend=torch
 - env.kwargs.dtype=float32
 - progress=log

@@ -1,5 +1,5 @@
 - agent=none
 - experiment=wagner_baselines
 - name=popstudy_baselines
-- runs_dir=/work/main/runs/popstudy
+- runs_dir=runs/popstudy
 - progress=log

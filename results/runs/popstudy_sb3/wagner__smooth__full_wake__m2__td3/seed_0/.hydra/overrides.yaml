@@ -3,5 +3,5 @@
 - scale=quick
 - disturbance=smooth
 - seed=0
-- runs_dir=/work/main/runs/popstudy
+- runs_dir=runs/popstudy
 - progress=log

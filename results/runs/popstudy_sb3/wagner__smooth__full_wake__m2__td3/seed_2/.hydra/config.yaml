@@ -116,7 +116,7 @@ engine:
   threads: 0
 seed: 2
 name: popstudy_sb3
-runs_dir: /work/main/runs/popstudy
+runs_dir: runs/popstudy
 total_steps: ${env.budget.${scale.name}.total_steps}
 torch_threads: 1
 keep_every: 100000
