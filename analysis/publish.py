@@ -13,6 +13,12 @@ are drawn from and those that say how the run was made, under the same relative 
   when it is under :data:`MAX_NPZ_BYTES` (a larger one is left out and said so: the
   vorticity figure then lacks that run, as ``python -m analysis`` reports).
 
+The text files of the launch record (``config.yaml``, ``command.txt``, ``.hydra/*.yaml``)
+are copied with a machine path written relative: an absolute ``runs_dir`` (``runs_dir=
+/home/me/sweep/runs/study``) becomes the path it had relative to the folder publish runs
+from, or from its last ``runs`` component (``runs/study``) when it lies elsewhere, so that
+the published copy names no machine's folders (:func:`relative_record`).
+
 Nothing else: no models (``*.zip``), ``checkpoints/``, replay buffers, TensorBoard event
 files, ``launch.log``, ``.lock`` or ``.hydra/hydra.yaml``. The list is an allow-list, so a
 file that a later version of the run folder adds is not published until it is named here.
@@ -30,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
@@ -46,6 +53,10 @@ RUN_FILES: tuple[str, ...] = (
     "train_episodes.csv",
     ".hydra/overrides.yaml",
     ".hydra/config.yaml",
+)
+#: the launch record's text files, copied with absolute run paths written relative
+RECORD_FILES: frozenset[str] = frozenset(
+    {"config.yaml", "command.txt", ".hydra/overrides.yaml", ".hydra/config.yaml"}
 )
 #: files of each ``final/<label>/`` published when present
 FINAL_FILES: tuple[str, ...] = ("episodes.csv", "series.csv", "meta.json")
@@ -90,11 +101,45 @@ def compact_files(run: Path, max_npz_bytes: int = MAX_NPZ_BYTES) -> tuple[list[s
     return keep, left_out
 
 
-def copy_if_changed(src: Path, dst: Path) -> bool:
-    """Copy ``src`` to ``dst`` unless ``dst`` already holds the same bytes; the new file is
-    written to a temporary file beside ``dst`` and moved into place with ``os.replace``.
-    True when ``dst`` was written."""
-    data = src.read_bytes()
+_RUNS_DIR = re.compile(r"^runs_dir:\s*(\S+)\s*$", re.MULTILINE)
+
+
+def relative_runs_dir(absolute: str, cwd: Path | None = None) -> str:
+    """What an absolute ``runs_dir`` is written as in a published copy: relative to
+    ``cwd`` (default: the current folder) when it lies below it, else from its last
+    component named ``runs`` (``/scratch/me/runs/study`` → ``runs/study``), else its last
+    component under ``runs/``."""
+    path = Path(absolute)
+    here = (cwd or Path.cwd()).resolve()
+    if path.is_relative_to(here):
+        return str(path.relative_to(here)) or "."
+    parts = path.parts
+    if "runs" in parts:
+        last = len(parts) - 1 - parts[::-1].index("runs")
+        return str(Path(*parts[last:]))
+    return str(Path("runs", path.name))
+
+
+def relative_record(text: str, cwd: Path | None = None) -> str:
+    """``text`` (a config, command line or Hydra record) with the absolute ``runs_dir`` that
+    ``config.yaml`` names, and the current folder, written relative (see
+    :func:`relative_runs_dir`). A record holding no absolute path is returned unchanged."""
+    absolutes = {m.group(1) for m in _RUNS_DIR.finditer(text) if m.group(1).startswith("/")}
+    absolutes |= set(re.findall(r"runs_dir=(/\S+)", text))
+    for absolute in sorted(absolutes, key=len, reverse=True):
+        text = text.replace(absolute.rstrip("/"), relative_runs_dir(absolute.rstrip("/"), cwd))
+    here = str((cwd or Path.cwd()).resolve())
+    if len(here) > 1:
+        text = text.replace(here + "/", "")
+    return text
+
+
+def copy_if_changed(src: Path, dst: Path, data: bytes | None = None) -> bool:
+    """Copy ``src`` (or write ``data`` in its place) to ``dst`` unless ``dst`` already holds
+    the same bytes; the new file is written to a temporary file beside ``dst`` and moved
+    into place with ``os.replace``. True when ``dst`` was written."""
+    if data is None:
+        data = src.read_bytes()
     try:
         if dst.stat().st_size == len(data) and dst.read_bytes() == data:
             return False
@@ -141,11 +186,14 @@ def publish_run(
     out = Published(run, files=len(keep), left_out=left_out)
     for rel in keep:
         src, dst = run / rel, dest_run / rel
-        out.size += src.stat().st_size
+        data = src.read_bytes()
+        if rel in RECORD_FILES:
+            data = relative_record(data.decode()).encode()
+        out.size += len(data)
         if dry_run:
-            same = dst.is_file() and dst.read_bytes() == src.read_bytes()
+            same = dst.is_file() and dst.read_bytes() == data
             out.written += not same
-        elif copy_if_changed(src, dst):
+        elif copy_if_changed(src, dst, data):
             out.written += 1
     for rel in set(_published_files(dest_run)) - set(keep):
         out.removed += 1

@@ -30,6 +30,8 @@ HEAVY = (
     ".hydra/hydra.yaml",
 )
 VISCOUS = ("viscous", "two_pulses", "no_wake", 4)
+#: the launch record's text files, which name the runs folder
+RECORDS = ("config.yaml", "command.txt", ".hydra/overrides.yaml", ".hydra/config.yaml")
 
 
 def _dress(run: Path, experiment: str) -> None:
@@ -211,3 +213,48 @@ def test_figures_and_tables_are_the_same_from_the_published_copy(
     for name in drawn:  # table text and figure titles (the titles name the RL runs drawn)
         text = (outs["published"] / name).read_text()
         assert text == (outs["original"] / name).read_text(), name
+
+
+def test_published_record_names_no_machine_path(tree, tmp_path, capsys, monkeypatch):
+    """A launch with an absolute runs_dir writes that path into config.yaml, command.txt and
+    Hydra's record; the published copy writes it relative and names no folder of this
+    machine, while the figures' data files are copied byte for byte."""
+    root, _ = tree
+    run = fx.run_dir(root, "demo", "wagner", "smooth", "pressure", 2, "td3", 0)
+    absolute = str(root / "demo")
+    (run / "config.yaml").write_text(f"name: demo\nruns_dir: {absolute}\nseed: 0\n")
+    command = f"python -m sweep.launch experiment=demo runs_dir={absolute}\n"
+    (run / "command.txt").write_text(command)
+    (run / ".hydra/overrides.yaml").write_text(f"- experiment=demo\n- runs_dir={absolute}\n")
+    (run / ".hydra/config.yaml").write_text(f"runs_dir: {absolute}\nout: {tmp_path}/notes\n")
+    monkeypatch.chdir(tmp_path)
+    dest = tmp_path / "published"
+    publish(root, dest, capsys)
+    rel = run.relative_to(root)
+    got = {name: (dest / rel / name).read_text() for name in RECORDS}
+    assert got["config.yaml"] == "name: demo\nruns_dir: runs/demo\nseed: 0\n"
+    assert got["command.txt"] == "python -m sweep.launch experiment=demo runs_dir=runs/demo\n"
+    assert got[".hydra/overrides.yaml"] == "- experiment=demo\n- runs_dir=runs/demo\n"
+    assert got[".hydra/config.yaml"] == "runs_dir: runs/demo\nout: notes\n"
+    for f in files(dest):
+        if f.endswith((".yaml", ".txt")):
+            assert str(tmp_path) not in (dest / f).read_text(), f
+    assert (dest / rel / "evaluations.csv").read_bytes() == (run / "evaluations.csv").read_bytes()
+    # publishing again finds nothing to write: the rewritten bytes are what it compares
+    assert ": 0 files written," in publish(root, dest, capsys)[-1]
+
+
+@pytest.mark.parametrize(
+    ("absolute", "cwd", "relative"),
+    [
+        ("/home/me/sweep/runs/study", "/home/me/sweep", "runs/study"),
+        ("/home/me/sweep/scratch/study", "/home/me/sweep", "scratch/study"),
+        ("/scratch/me/runs/study", "/home/me/sweep", "runs/study"),
+        ("/scratch/runs/a/runs/b", "/home/me", "runs/b"),
+        ("/scratch/me/study", "/home/me/sweep", "runs/study"),
+    ],
+)
+def test_relative_runs_dir(absolute, cwd, relative):
+    from analysis.publish import relative_runs_dir
+
+    assert relative_runs_dir(absolute, Path(cwd)) == relative

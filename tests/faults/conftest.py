@@ -23,6 +23,11 @@ def wagner_ref(tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
+def short_perturbed_ref(tmp_path_factory):
+    return _reference(tmp_path_factory, harness.PERTURBED, "short_perturbed_ref")
+
+
+@pytest.fixture(scope="session")
 def short_sac_ref(tmp_path_factory):
     return _reference(tmp_path_factory, harness.with_agent(harness.SHORT, "sac"), "short_sac_ref")
 

@@ -20,6 +20,7 @@ import time
 import zipfile
 from pathlib import Path
 
+import pytest
 import torch
 
 from tests.conftest import ROOT
@@ -38,6 +39,9 @@ WAGNER = (
 )
 #: The fast tier's shorter run (400 steps, evaluations every 100 steps).
 SHORT = (*WAGNER[:5], "scale.eval_every=100", "total_steps=400", "progress=off", "seed=3")
+#: SHORT with a stateful sensor and actuator perturbation in training and evaluation (the
+#: noise generator and the lag's output must resume exactly, docs/perturbations.md)
+PERTURBED = (*SHORT, "+perturb=[sensor_noise,actuator_lag]")
 VISCOUS = ("env=viscous", "disturbance=two_pulses", "obs=pressure", "scale=smoke", "seed=1")
 #: The engines every rule of the ledger is tested against (docs/architecture.md).
 ENGINES = ("sb3", "population")
@@ -144,6 +148,43 @@ def assert_same(got: dict, ref: dict) -> None:
     assert got["model"].keys() == ref["model"].keys()
     for k, v in ref["model"].items():
         assert torch.equal(got["model"][k], v), k
+    assert got["status"]["state"] == "done"
+    assert got["status"]["steps"] == ref["status"]["steps"]
+
+
+#: columns of the ledgers' rows that must agree exactly, whatever host computed them
+EXACT_COLUMNS = ("step", "eval_disturbance", "episode_seed", "length", "terminated", "episode")
+EXACT_COLUMNS += ("seed", "k")  # a final evaluation's series.csv
+
+
+def assert_rows_close(got: list[dict], ref: list[dict], rtol: float = 1e-4) -> None:
+    """The same rows (keys, counts and the :data:`EXACT_COLUMNS` exactly), the numbers
+    within ``rtol`` relative."""
+    assert len(got) == len(ref)
+    for g, r in zip(got, ref, strict=True):
+        assert g.keys() == r.keys()
+        for k, v in r.items():
+            if k in EXACT_COLUMNS or v in ("", "True", "False"):
+                assert g[k] == v, (k, g, r)
+            else:
+                assert float(g[k]) == pytest.approx(float(v), rel=rtol, abs=1e-9), (k, g, r)
+
+
+def assert_close(got: dict, ref: dict, rtol: float = 1e-4) -> None:
+    """:func:`assert_same` for two ledgers computed on different CPUs: the same rows, the
+    numbers within ``rtol``. Two x86 hosts with different vector units (AVX-512, AVX2)
+    round float32 matrix products differently in the last bit, so a run's numbers differ
+    from host to host by ≈ 1e-7 relative at its first evaluation and ≈ 1e-5 after a smoke
+    run's training."""
+    for table in ("evaluations", "train"):
+        assert_rows_close(got[table], ref[table], rtol)
+    assert got["model"].keys() == ref["model"].keys()
+    for k, v in ref["model"].items():
+        if v.dtype.is_floating_point:
+            atol = rtol * float(v.abs().max())
+            assert torch.allclose(got["model"][k], v, rtol=rtol, atol=atol), k
+        else:
+            assert torch.equal(got["model"][k], v), k
     assert got["status"]["state"] == "done"
     assert got["status"]["steps"] == ref["status"]["steps"]
 

@@ -24,8 +24,9 @@ ENGINES = harness.ENGINES
 #: tier (make test-full) because a fast test already holds the same rule: SB3's in
 #: test_identity and test_corruption, SIGTERM in both engines' fast kill tests.
 SLOW = pytest.mark.slow
-# 3000 steps, a checkpoint every 100: A still trains when B has started (smoke nets are fast)
-LONG = tuple("total_steps=3000" if a.startswith("total_steps=") else a for a in harness.SHORT)
+# 1500 steps, a checkpoint every 100: A still trains when B has started (B is refused within
+# its start-up, a few seconds; A holds the lock for ≥ 20 s on a busy 2-core host)
+LONG = tuple("total_steps=1500" if a.startswith("total_steps=") else a for a in harness.SHORT)
 TINY = (*harness.SHORT[:5], "scale.eval_every=100", "progress=off", "seed=2")
 #: (engine, agent) pairs: both engines train TD3; SAC (engine=sb3 only) in the slow tier,
 #: its fast copy of the ledger's rules being test_kills' SAC kill.
@@ -73,7 +74,7 @@ def test_second_launch_exits_naming_the_holder_and_no_row_is_duplicated(tmp_path
     d = lock.parent
     ev = harness.rows(d / "evaluations.csv")
     keys = [(r["step"], r["eval_disturbance"], r["episode_seed"]) for r in ev]
-    assert len(keys) == len(set(keys)) == 300  # 30 checkpoints × 10 episodes, once each
+    assert len(keys) == len(set(keys)) == 150  # 15 checkpoints × 10 episodes, once each
     steps = [int(r["step"]) for r in harness.rows(d / "train_episodes.csv")]
     assert steps == sorted(set(steps))
     assert json.loads((d / "status.json").read_text())["state"] == "done"
@@ -177,11 +178,17 @@ def test_cuda_without_a_cuda_build_says_so_in_one_line(tmp_path, capsys, monkeyp
     assert not (tmp_path / "r").exists()
 
 
+FINAL_FILES = ("episodes.csv", "series.csv")
+
+
 @pytest.mark.parametrize("engine", ENGINES)
 def test_folder_written_by_the_previous_layout_resumes_and_draws(tmp_path, engine):
     """A run folder made by main before the layers moved (its config.yaml names
     ``sweep.training.agents.make_td3``), SIGKILLed at step 250: it resumes to exactly the
-    run that today's code makes from scratch, and analysis draws it."""
+    run that today's code makes from scratch, and analysis draws it. "Exactly" is bit for
+    bit on a host that computes as the folder's host did (an AVX-512 Xeon: the fresh run's
+    first rows equal the folder's); elsewhere the same rows within 1e-4 relative
+    (:func:`harness.assert_close`)."""
     src = ROOT / "tests/faults/data/main_9d105bd"
     runs = tmp_path / "old"
     shutil.copytree(src, runs)
@@ -197,15 +204,24 @@ def test_folder_written_by_the_previous_layout_resumes_and_draws(tmp_path, engin
         r = harness.launch(args, runs, engine=engine)
         assert r.returncode == 2 and "engine.name=sb3 (now population)" in r.stderr, r.stderr
         return
+    kept = harness.rows(d / "evaluations.csv")
     r = harness.launch(args, runs)
     assert r.returncode == 0, r.stderr[-3000:]
     assert "resume" in r.stdout + r.stderr
+    assert harness.rows(d / "evaluations.csv")[: len(kept)] == kept  # the old rows untouched
     fresh = harness.launch(args, tmp_path / "new")
     assert fresh.returncode == 0, fresh.stderr[-3000:]
     new = harness.folder(tmp_path / "new")
-    harness.assert_same(harness.ledger(d), harness.ledger(new))
-    for name in ("episodes.csv", "series.csv"):
-        assert harness.rows(d / "final/smooth" / name) == harness.rows(new / "final/smooth" / name)
+    finals = [(d / "final/smooth" / n, new / "final/smooth" / n) for n in FINAL_FILES]
+    if harness.rows(new / "evaluations.csv")[: len(kept)] == kept:
+        # this host computes as the one that wrote the folder did: bit for bit
+        harness.assert_same(harness.ledger(d), harness.ledger(new))
+        for old, now in finals:
+            assert harness.rows(old) == harness.rows(now)
+    else:  # another vector unit (the folder was written on AVX-512): the same rows, ≈ 1e-5
+        harness.assert_close(harness.ledger(d), harness.ledger(new))
+        for old, now in finals:
+            harness.assert_rows_close(harness.rows(old), harness.rows(now))
     from analysis.__main__ import main as analysis_main
 
     assert analysis_main(["--runs", str(runs), "--out", str(tmp_path / "fig")]) == 0

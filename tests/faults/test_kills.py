@@ -43,6 +43,19 @@ def test_fast_kills_resume_exactly(tmp_path, request, agent, fault):
         harness.assert_sac_state(got)
 
 
+#: a perturbed run killed mid-episode (step 350: resumed from the step-300 checkpoint, so the
+#: noise generator and the lag state must come back as they were), the rest in the slow tier
+PERTURBED_KILLS = ["step:350", *[pytest.param(f, marks=SLOW) for f in ("write:8", "eval:3:TERM")]]
+
+
+@pytest.mark.parametrize("fault", PERTURBED_KILLS)
+def test_perturbed_run_killed_resumes_exactly(tmp_path, short_perturbed_ref, short_ref, fault):
+    d, _ = harness.kill_case(harness.PERTURBED, tmp_path, fault)
+    harness.assert_same(harness.ledger(d), short_perturbed_ref)
+    # the perturbation acted: the same seed trained clean learns other numbers
+    assert short_perturbed_ref["evaluations"] != short_ref["evaluations"]
+
+
 @SLOW
 @pytest.mark.parametrize("agent", harness.AGENTS)
 @pytest.mark.parametrize("fault", KILLS + TERMS)

@@ -94,7 +94,7 @@ def test_smoke_sweep_three_seeds_and_skip_on_relaunch(runs):
     ],
 )
 def test_seed_arguments_give_the_jobs_hydra_would(runs, seed_arg, expected):
-    r = launch("agent=none", f"runs_dir={runs}", "-m", seed_arg)
+    r = launch("agent=none", "scale=smoke", "final_evals=[]", f"runs_dir={runs}", "-m", seed_arg)
     assert r.returncode == 0, r.stderr[-2000:]
     assert sorted(int(d.name.split("_")[1]) for d in seed_dirs(runs)) == expected
 
@@ -136,6 +136,7 @@ def _eval_key(rs):
     return [(r["step"], r["eval_disturbance"], r["episode_seed"]) for r in rs]
 
 
+@pytest.mark.slow  # the fast tier's kill tests compare two processes of one seed exactly
 def test_same_seed_twice_gives_identical_evaluations(tmp_path):
     out = []
     for i in range(2):
@@ -228,8 +229,9 @@ def test_evaluate_trained_run_and_baseline(runs):
 
 def test_joblib_runs_two_seeds_in_parallel(runs):
     r = launch(
-        *SMOKE, f"runs_dir={runs}", "launcher=joblib", "hydra.launcher.n_jobs=2", "-m", "seed=0,1"
-    )
+        *SMOKE, "total_steps=400", f"runs_dir={runs}", "launcher=joblib", "hydra.launcher.n_jobs=2",
+        "-m", "seed=0,1",
+    )  # fmt: skip
     assert r.returncode == 0, r.stderr[-2000:]
     st = [json.loads((d / "status.json").read_text()) for d in seed_dirs(runs)]
     assert st[0]["pid"] != st[1]["pid"]

@@ -370,6 +370,8 @@ def run_transfer(plan: TransferPlan, source: Path, runs_dir: Path) -> tuple[Tall
     for entry, _, record in jobs:
         check_entry(entry, record)
     study.mkdir(parents=True, exist_ok=True)
+    for tmp in study.rglob(".*.tmp"):  # a killed writer's half file (we hold the lock)
+        tmp.unlink(missing_ok=True)
     atomic_write_text(study / STUDY_FILE, json.dumps(recorded, indent=2, default=str) + "\n")
     tally = Tally()
     for entry, cell, record in jobs:
