@@ -55,8 +55,12 @@ def seed_dirs(root):
     return sorted(p for p in root.rglob("seed_*") if p.is_dir())
 
 
+#: the three-seed sweep at half the smoke budget (the files and rows are what is checked)
+HALF = (*SMOKE, "total_steps=400", "scale.eval_every=200")
+
+
 def test_smoke_sweep_three_seeds_and_skip_on_relaunch(runs):
-    r = launch(*SMOKE, f"runs_dir={runs}", "-m", "seed=0-2")
+    r = launch(*HALF, f"runs_dir={runs}", "-m", "seed=0-2")
     assert r.returncode == 0, r.stderr[-3000:]
     dirs = seed_dirs(runs)
     assert [d.name for d in dirs] == ["seed_0", "seed_1", "seed_2"]
@@ -67,10 +71,10 @@ def test_smoke_sweep_three_seeds_and_skip_on_relaunch(runs):
         ev = rows(d / "evaluations.csv")
         assert list(ev[0]) == EVAL_HEADER
         steps = sorted({int(e["step"]) for e in ev})
-        assert steps == [400, 800] and len(ev) == 20
+        assert steps == [200, 400] and len(ev) == 20
         assert {e["episode_seed"] for e in ev} == {str(1_000_000 + i) for i in range(10)}
         st = json.loads((d / "status.json").read_text())
-        assert st["state"] == "done" and st["steps"] == 800
+        assert st["state"] == "done" and st["steps"] == 400
         assert {"numpy", "torch", "stable_baselines3"} <= set(st["versions"])
         cfg = (d / "config.yaml").read_text()
         assert "cell:" in cfg and "obs: pressure" in cfg
@@ -78,7 +82,7 @@ def test_smoke_sweep_three_seeds_and_skip_on_relaunch(runs):
         assert len(rows(d / "train_episodes.csv")) > 0
     files = ("evaluations.csv", "train_episodes.csv", "status.json", "model.zip")
     before = {(d, f): (d / f).read_bytes() for d in dirs for f in files}
-    r = launch(*SMOKE, f"runs_dir={runs}", "-m", "seed=0-2")
+    r = launch(*HALF, f"runs_dir={runs}", "-m", "seed=0-2")
     assert r.returncode == 0 and "skip" in r.stdout + r.stderr
     # skipped, not retrained: no file of a finished run changes (status included)
     assert all((d / f).read_bytes() == before[d, f] for d in dirs for f in files)
