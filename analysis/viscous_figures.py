@@ -101,7 +101,8 @@ def _curve_panel(ax, rows: pd.DataFrame, window: int, present: list, handles: di
         }
         plots.training_curve(curve, ax, **line)
         key = f"RL {obs_label(obs)}"
-        handles.setdefault(key, (Line2D([], [], **{**line, "markevery": None}), set(), "seeds"))
+        entry: dict[str, Any] = {**line, "markevery": None}
+        handles.setdefault(key, (Line2D([], [], **entry), set(), "seeds"))
         handles[key][1].add(counts.n_seeds(cell))
 
 
