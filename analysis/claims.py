@@ -256,7 +256,8 @@ def claim_wagner_smooth(runs: Runs) -> list[Row]:
 
 
 def claim_population(runs: Runs) -> list[Row]:
-    claim = "population engine (fp32) = SB3 engine, smooth-trained Wagner cell, smooth episodes"
+    """The population engine against SB3 on the smooth-trained Wagner cell: one row for
+    the episodes it was trained on (smooth) and one for those it was not (impulsive)."""
     paper = "— (ours)"
     keys = {
         "env": "wagner",
@@ -267,26 +268,31 @@ def claim_population(runs: Runs) -> list[Row]:
     }
     sb3, open_s = runs.select("sb3", **keys)
     pop, open_p = runs.select("population", **keys)
-    a, b = runs.frame(sb3, "smooth"), runs.frame(pop, "smooth")
-    if a["seed"].nunique() < 2 or b["seed"].nunique() < 2:
-        why = _pending(open_s + open_p) or "fewer than 2 finished seeds per engine"
-        return [Row(claim, paper, "—", "—", f"not measured: {why}")]
-    c = compare_episodes(a, b, "smooth")
-    lo, hi = c.ci
-    ours = (
-        f"median {c.a_pooled_median:.1f} (SB3) vs {c.b_pooled_median:.1f} (population); "
-        f"Δ mean of seed medians {c.mean_diff:+.2f} [{lo:.2f}, {hi:.2f}], "
-        f"Mann–Whitney p = {c.mannwhitney_p:.2f}"
-    )
-    totals = sorted({int(t) for t in a["total_steps"]})
-    seeds = f"{a['seed'].nunique()} + {b['seed'].nunique()} seeds"
-    budget = f"{'/'.join(_steps(t) for t in totals)} steps, {seeds}"
-    verdict = (
-        "holds (no difference detected)"
-        if c.verdict.startswith("no")
-        else f"does not hold ({c.verdict.replace('B', 'population').replace('A', 'SB3')})"
-    )
-    return [Row(claim, paper, ours, budget, verdict)]
+    rows = []
+    for label, what in (("smooth", "smooth episodes"), ("impulsive", "impulsive episodes")):
+        claim = f"population engine (fp32) = SB3 engine, smooth-trained Wagner cell, {what}"
+        a, b = runs.frame(sb3, label), runs.frame(pop, label)
+        if a["seed"].nunique() < 2 or b["seed"].nunique() < 2:
+            why = _pending(open_s + open_p) or "fewer than 2 finished seeds per engine"
+            rows.append(Row(claim, paper, "—", "—", f"not measured: {why}"))
+            continue
+        c = compare_episodes(a, b, label)
+        lo, hi = c.ci
+        ours = (
+            f"median {c.a_pooled_median:.1f} (SB3) vs {c.b_pooled_median:.1f} (population); "
+            f"Δ mean of seed medians {c.mean_diff:+.2f} [{lo:.2f}, {hi:.2f}], "
+            f"Mann–Whitney p = {c.mannwhitney_p:.2f}"
+        )
+        totals = sorted({int(t) for t in a["total_steps"]})
+        seeds = f"{a['seed'].nunique()} + {b['seed'].nunique()} seeds"
+        budget = f"{'/'.join(_steps(t) for t in totals)} steps, {seeds}"
+        verdict = (
+            "holds (no difference detected)"
+            if c.verdict.startswith("no")
+            else f"does not hold ({c.verdict.replace('B', 'population').replace('A', 'SB3')})"
+        )
+        rows.append(Row(claim, paper, ours, budget, verdict))
+    return rows
 
 
 CLAIMS: tuple[Callable[[Runs], list[Row]], ...] = (

@@ -100,6 +100,8 @@ def test_wagner_and_population_claims(tmp_path, shift):
     for name, engine in (("s", "sb3"), ("p", "population")):
         for seed in range(5):
             values = draws[seed] + (shift if engine == "population" else 0.0)
+            # on impulsive episodes the population is lower by as much: each label is its own row
+            impulsive = draws[seed] + 5.0 - (shift if engine == "population" else 0.0)
             run = write_run(
                 tmp_path,
                 name,
@@ -109,7 +111,10 @@ def test_wagner_and_population_claims(tmp_path, shift):
                 2,
                 "td3",
                 seed,
-                finals={"smooth": (episodes(values), None, None)},
+                finals={
+                    "smooth": (episodes(values), None, None),
+                    "impulsive": (episodes(impulsive), None, None),
+                },
             )
             doc = yaml.safe_load((run / "config.yaml").read_text())
             doc["engine"] = {"name": engine}
@@ -139,6 +144,14 @@ def test_wagner_and_population_claims(tmp_path, shift):
         assert pop.verdict == "does not hold (population higher)"
         assert "Δ mean of seed medians +10.00" in pop.ours
     assert "5 + 5 seeds" in pop.budget
+    imp = rows[
+        "population engine (fp32) = SB3 engine, smooth-trained Wagner cell, impulsive episodes"
+    ]
+    if shift == 0.0:
+        assert imp.verdict == "holds (no difference detected)"
+    else:
+        assert imp.verdict == "does not hold (SB3 higher)"
+        assert "Δ mean of seed medians -10.00" in imp.ours
 
 
 def test_readme_box_is_what_the_published_runs_give():

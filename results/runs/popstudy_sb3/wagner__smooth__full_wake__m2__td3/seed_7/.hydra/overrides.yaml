@@ -1,0 +1,8 @@
+- experiment=wagner_boxplots
+- name=popstudy_sb3
+- scale=quick
+- disturbance=smooth
+- agent=td3
+- runs_dir=runs/popstudy
+- seed=7
+- progress=log
