@@ -1,6 +1,7 @@
 """Two sweeps of one cell, compared on their final evaluations.
 
-``python -m analysis compare A B [--label L] [--name-a NAME] [--name-b NAME] [--format md]``
+``python -m analysis compare A B [--label L] [--name-a NAME] [--name-b NAME] [--format md]
+[--figure PATH.png]``
 
 ``A`` and ``B`` are runs folders (searched like ``--runs``), or one folder given twice with
 ``--name-a``/``--name-b`` picking the launches (``name=`` of each). For every final
@@ -15,6 +16,10 @@ evaluation label that both hold (``final/<label>/episodes.csv``, e.g. ``smooth``
   seeds (both engines of this project draw the same episodes and start from the same seed);
 - a verdict: "no difference detected" when p ≥ ``alpha`` and the CI holds 0, else which is
   higher.
+
+``--figure`` also draws one panel per label: each seed's median in A and in B (a line joins
+the two medians of a seed both sweeps hold), a box of the per-seed medians (min–max
+whiskers), and the comparison's numbers in the title (:func:`draw`).
 
 Only finished runs (``status.json`` says ``done``) are compared; the others are listed.
 """
@@ -157,6 +162,53 @@ def render(c: Comparison, name_a: str, name_b: str, md: bool = True) -> str:
     return text if md else text.replace("**", "").replace("|", " ")
 
 
+def draw(comparisons: Sequence[Comparison], name_a: str, name_b: str, path: Path) -> Path:
+    """The per-seed medians of A and B, one panel per label (module docstring); saved to
+    ``path`` (its suffix picks the format)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(
+        1, len(comparisons), figsize=(4.2 * len(comparisons), 4.2), squeeze=False
+    )
+    for ax, c in zip(axes[0], comparisons, strict=True):
+        both = c.seeds.dropna()
+        for _, row in both.iterrows():
+            ax.plot([0, 1], [row["a"], row["b"]], color="0.75", lw=0.8, zorder=1)
+        for x, col, colour in ((0, "a", "tab:blue"), (1, "b", "tab:orange")):
+            vals = c.seeds[col].dropna().to_numpy()
+            ax.boxplot(
+                vals, positions=[x], widths=0.35, whis=(0, 100), showfliers=False,
+                medianprops={"color": colour}, zorder=2,
+            )  # fmt: skip
+            ax.scatter(np.full(len(vals), x), vals, s=14, color=colour, zorder=3)
+        n_a, n_b = c.seeds["a"].notna().sum(), c.seeds["b"].notna().sum()
+        ax.set_xticks(
+            [0, 1], [f"A: {name_a}\n{n_a} seeds", f"B: {name_b}\n{n_b} seeds"], fontsize=8
+        )
+        lo, hi = c.ci
+        verdict = {"A higher": f"{name_a} higher", "B higher": f"{name_b} higher"}
+        ax.set_title(
+            f"{c.label}: B − A = {c.mean_diff:+.2f} [{lo:.2f}, {hi:.2f}]\n"
+            f"Mann–Whitney p = {c.mannwhitney_p:.2g}; {verdict.get(c.verdict, c.verdict)}",
+            fontsize=8,
+        )
+        ax.set_ylabel("per-seed median return")
+    fig.text(
+        0.5, 0.005,
+        "dots: each seed's median over its final episodes; grey lines join one seed's two "
+        "medians; box: quartiles, whiskers min–max",
+        ha="center", va="bottom", fontsize=7,
+    )  # fmt: skip
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m analysis compare", description=__doc__)
     parser.add_argument("a", type=Path, help="runs folder of sweep A")
@@ -166,6 +218,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--label", action="append", help="final evaluation label(s); default all")
     parser.add_argument("--alpha", type=float, default=0.05)
     parser.add_argument("--format", choices=("md", "text"), default="md")
+    parser.add_argument("--figure", type=Path, default=None, help="also draw the medians here")
     args = parser.parse_args(argv)
     for folder in (args.a, args.b):
         if not folder.is_dir():
@@ -181,6 +234,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise SystemExit("no final evaluation label is held by both sweeps' finished runs")
     name_a = args.name_a or str(args.a)
     name_b = args.name_b or str(args.b)
+    comparisons: list[Comparison] = []
     for label in labels:
         for side, frame in (("A", ea), ("B", eb)):
             if label not in set(frame["label"]):
@@ -189,8 +243,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"(there: {sorted(set(frame['label']))})"
                 )
         c = compare_episodes(ea, eb, label, alpha=args.alpha)
+        comparisons.append(c)
         print(render(c, name_a, name_b, md=args.format == "md"))
         print()
+    if args.figure is not None:
+        print(f"figure: {draw(comparisons, name_a, name_b, args.figure)}")
     return 0
 
 

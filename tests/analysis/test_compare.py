@@ -100,3 +100,50 @@ def test_cli_compares_two_run_trees_and_lists_unfinished(tmp_path, capsys):
     assert "Wilcoxon" not in out
     with pytest.raises(SystemExit, match="not in A's final evaluations"):
         analysis_main(["compare", str(tmp_path / "sb3"), str(tmp_path / "pop"), "--label", "x"])
+
+
+def test_figure_has_a_panel_per_label_with_each_seeds_medians(tmp_path, capsys):
+    import matplotlib.image as mpimg
+
+    from analysis.compare import compare_episodes, draw
+
+    for name, offset in (("sb3", 0.0), ("pop", 3.0)):
+        for seed in range(4):
+            values = 170.0 + seed + offset + np.linspace(-1.0, 1.0, 20)
+            write_run(
+                tmp_path / name, name, "wagner", "smooth", "full_wake", 2, "td3", seed,
+                finals={"smooth": (episodes(values), None, None),
+                        "impulsive": (episodes(values + 5.0), None, None)},
+            )  # fmt: skip
+    fig = tmp_path / "fig/compare.png"
+    args = ["compare", str(tmp_path / "sb3"), str(tmp_path / "pop"), "--figure", str(fig)]
+    assert analysis_main(args) == 0
+    assert f"figure: {fig}" in capsys.readouterr().out
+    assert mpimg.imread(fig).shape[1] > 1.8 * mpimg.imread(fig).shape[0]  # two panels
+    # what a panel shows: the medians and the numbers of the comparison
+    from analysis.load import find_runs, load_episodes
+
+    ea = load_episodes([r for r in find_runs(tmp_path / "sb3") if r.complete])
+    eb = load_episodes([r for r in find_runs(tmp_path / "pop") if r.complete])
+    c = compare_episodes(ea, eb, "smooth")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    shown = []
+    real_savefig = plt.Figure.savefig
+
+    def keep(self, *a, **kw):
+        shown.append(self)
+        return real_savefig(self, *a, **kw)
+
+    plt.Figure.savefig = keep
+    try:
+        draw([c], "sb3", "pop", tmp_path / "one.png")
+    finally:
+        plt.Figure.savefig = real_savefig
+    (ax,) = shown[0].axes
+    assert "B − A = +3.00" in ax.get_title() and "pop higher" in ax.get_title()
+    points = np.concatenate([col.get_offsets()[:, 1] for col in ax.collections])
+    assert sorted(points) == sorted([*c.seeds["a"], *c.seeds["b"]])
