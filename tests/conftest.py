@@ -4,8 +4,12 @@ import sys
 from pathlib import Path
 
 import pytest
+import torch
 
 ROOT = Path(__file__).resolve().parents[1]
+# One intra-op thread per test process: each xdist worker has a core, and two workers that
+# each spin two threads on two cores make a small in-process training step ~20× slower.
+torch.set_num_threads(1)
 
 
 def launch(*args: str, timeout: float = 300, module: str = "sweep.launch"):
