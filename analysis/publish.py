@@ -134,12 +134,10 @@ def relative_record(text: str, cwd: Path | None = None) -> str:
     return text
 
 
-def copy_if_changed(src: Path, dst: Path, data: bytes | None = None) -> bool:
-    """Copy ``src`` (or write ``data`` in its place) to ``dst`` unless ``dst`` already holds
-    the same bytes; the new file is written to a temporary file beside ``dst`` and moved
-    into place with ``os.replace``. True when ``dst`` was written."""
-    if data is None:
-        data = src.read_bytes()
+def write_if_changed(dst: Path, data: bytes) -> bool:
+    """Write ``data`` to ``dst`` unless ``dst`` already holds the same bytes; the new file
+    is written to a temporary file beside ``dst`` and moved into place with
+    ``os.replace``. True when ``dst`` was written."""
     try:
         if dst.stat().st_size == len(data) and dst.read_bytes() == data:
             return False
@@ -185,15 +183,15 @@ def publish_run(
     keep, left_out = compact_files(run, max_npz_bytes)
     out = Published(run, files=len(keep), left_out=left_out)
     for rel in keep:
-        src, dst = run / rel, dest_run / rel
-        data = src.read_bytes()
+        dst = dest_run / rel
+        data = (run / rel).read_bytes()
         if rel in RECORD_FILES:
             data = relative_record(data.decode()).encode()
         out.size += len(data)
         if dry_run:
             same = dst.is_file() and dst.read_bytes() == data
             out.written += not same
-        elif copy_if_changed(src, dst, data):
+        elif write_if_changed(dst, data):
             out.written += 1
     for rel in set(_published_files(dest_run)) - set(keep):
         out.removed += 1

@@ -63,6 +63,14 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
         raise
 
 
+def remove_temporaries(folder: Path, below: bool = False) -> None:
+    """Remove the temporary files a killed :func:`atomic_write_bytes` left in ``folder``
+    (``.<name>.<pid>.<hex>.tmp``), or anywhere below it with ``below``. Only a holder of
+    the folder's lock may call it: a live writer's temporary file looks the same."""
+    for p in folder.rglob(".*.tmp") if below else folder.glob(".*.tmp"):
+        p.unlink(missing_ok=True)
+
+
 def atomic_write_text(path: Path, text: str) -> None:
     """:func:`atomic_write_bytes` of UTF-8 text."""
     atomic_write_bytes(path, text.encode())
@@ -292,5 +300,4 @@ class RunDir:
     def clean_temporaries(self) -> None:
         """Remove temporary files a killed writer left behind (``.<name>.<pid>.<hex>.tmp``)."""
         for folder in (self.path, self.checkpoints, *self.final.glob("*")):
-            for p in folder.glob(".*.tmp"):
-                p.unlink(missing_ok=True)
+            remove_temporaries(folder)

@@ -38,7 +38,7 @@ from sweep.cell.config import FinalEvalConf, Option, SweepConfig
 from sweep.cell.options import allowed_for, check_fits, options, raw_option, resolve_option
 from sweep.config_errors import ConfigError
 from sweep.ledger.final import final_label, load_controller, load_run_config, write_evaluation
-from sweep.ledger.rundir import RunDir, atomic_write_text
+from sweep.ledger.rundir import RunDir, atomic_write_text, remove_temporaries
 
 log = logging.getLogger("sweep.transfer")
 
@@ -370,8 +370,7 @@ def run_transfer(plan: TransferPlan, source: Path, runs_dir: Path) -> tuple[Tall
     for entry, _, record in jobs:
         check_entry(entry, record)
     study.mkdir(parents=True, exist_ok=True)
-    for tmp in study.rglob(".*.tmp"):  # a killed writer's half file (we hold the lock)
-        tmp.unlink(missing_ok=True)
+    remove_temporaries(study, below=True)  # a killed writer's half files (we hold the lock)
     atomic_write_text(study / STUDY_FILE, json.dumps(recorded, indent=2, default=str) + "\n")
     tally = Tally()
     for entry, cell, record in jobs:
