@@ -80,7 +80,8 @@ def load_study(study: str | Path) -> pd.DataFrame:
             head = pd.DataFrame({k: [v] * len(df) for k, v in keys.items()}, index=df.index)
             frames.append(pd.concat([head, df], axis=1))
     if not frames:
-        return pd.DataFrame(columns=[*("study", *ROW_KEYS, "seed", "entry"), "eval_disturbance"])
+        columns = ["study", "name", *ROW_KEYS, "seed", "entry", "eval_disturbance"]
+        return pd.DataFrame(columns=columns)
     return pd.concat(frames, ignore_index=True)
 
 
@@ -92,16 +93,18 @@ def columns_of(study: str | Path, df: pd.DataFrame) -> list[str]:
 
 
 def row_labels(df: pd.DataFrame) -> pd.Series:
-    """'smooth' for a policy trained on smooth (plus its obs, memory and agent where the
-    study holds several), 'LQG' / 'no control' … for a baseline."""
+    """'smooth' for a policy trained on smooth (plus its obs, memory, agent and experiment
+    name where the study holds several: two sweeps of one cell, say SB3's and the population
+    engine's, stay two rows), 'LQG' / 'no control' … for a baseline."""
     policies = df[df["kind"] == "policy"]
-    varied = [k for k in ("obs", "memory", "agent") if policies[k].nunique() > 1]
+    varied = [k for k in ("obs", "memory", "agent", "name") if policies[k].nunique() > 1]
 
     def label(row: Any) -> str:
         if row["kind"] != "policy":
             return agent_label(str(row["agent"]))
         extra = {"obs": obs_label(str(row["obs"])), "memory": f"m{row['memory']}"}
         extra["agent"] = str(row["agent"])
+        extra["name"] = str(row["name"])
         tail = ", ".join(extra[k] for k in varied)
         return disturbance_label(str(row["disturbance"])) + (f" ({tail})" if tail else "")
 

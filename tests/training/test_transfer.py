@@ -282,3 +282,29 @@ def test_transfer_of_trained_smoke_runs(tmp_path):
     assert "wrote 24 tables, skipped 0" in r.stdout
     r = launch(*cmd, module="sweep.evaluate")
     assert "wrote 0 tables, skipped 24" in r.stdout
+
+
+def test_two_sweeps_of_one_cell_stay_two_rows():
+    """SB3's and the population engine's smooth-trained sweeps of one cell differ only by
+    their experiment name: the table must keep them apart (and say nothing of the name when
+    the study holds one sweep)."""
+    import pandas as pd
+
+    from analysis import transfer
+
+    def episodes(name: str, seed: int, value: float) -> pd.DataFrame:
+        return pd.DataFrame({
+            "study": "t", "name": name, "kind": "policy", "disturbance": "smooth",
+            "obs": "full_wake", "memory": 2, "agent": "td3", "seed": seed,
+            "entry": f"policies/{name}/seed_{seed}", "eval_disturbance": "smooth",
+            "return": value + np.arange(5.0),
+        })  # fmt: skip
+
+    both = pd.concat([episodes("sb3", 0, 100.0), episodes("pop", 0, 200.0)], ignore_index=True)
+    long = transfer.table(both)
+    assert sorted(long["trained_on"]) == ["smooth (pop)", "smooth (sb3)"]
+    medians = dict(zip(long["trained_on"], long["median"], strict=True))
+    assert medians == {"smooth (sb3)": 102.0, "smooth (pop)": 202.0}
+    one = transfer.table(episodes("sb3", 0, 100.0))
+    assert list(one["trained_on"]) == ["smooth"]
+    assert transfer.table(transfer.load_study("/nonexistent")).empty
