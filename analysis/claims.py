@@ -286,11 +286,14 @@ def claim_population(runs: Runs) -> list[Row]:
         totals = sorted({int(t) for t in a["total_steps"]})
         seeds = f"{a['seed'].nunique()} + {b['seed'].nunique()} seeds"
         budget = f"{'/'.join(_steps(t) for t in totals)} steps, {seeds}"
-        verdict = (
-            "holds (no difference detected)"
-            if c.verdict.startswith("no")
-            else f"does not hold ({c.verdict.replace('B', 'population').replace('A', 'SB3')})"
-        )
+        named = c.verdict.replace("B higher", "population higher")
+        named = named.replace("A higher", "SB3 higher")
+        if named.startswith("no"):
+            verdict = "holds (no difference detected)"
+        elif named.startswith("inconclusive"):
+            verdict = named.replace(" only)", f" only; rank test p = {c.mannwhitney_p:.2f})")
+        else:
+            verdict = f"does not hold ({named})"
         rows.append(Row(claim, paper, ours, budget, verdict))
     return rows
 

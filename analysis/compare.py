@@ -14,8 +14,9 @@ evaluation label that both hold (``final/<label>/episodes.csv``, e.g. ``smooth``
   medians (B − A, seeds resampled with replacement within each sweep);
 - the Wilcoxon signed-rank test of the paired differences when the two sweeps have the same
   seeds (both engines of this project draw the same episodes and start from the same seed);
-- a verdict: "no difference detected" when p ≥ ``alpha`` and the CI holds 0, else which is
-  higher.
+- a verdict, one rule: "A higher" or "B higher" only when both the rank test rejects
+  (p < ``alpha``) and the CI excludes 0; "no difference detected" when neither does; and
+  "inconclusive" (naming the one that points to a difference) when they disagree.
 
 ``--figure`` also draws one panel per label: each seed's median in A and in B (a line joins
 the two medians of a seed both sweeps hold), a box of the per-seed medians (min–max
@@ -57,12 +58,18 @@ class Comparison:
 
     @property
     def verdict(self) -> str:
-        """ "no difference detected" or which sweep is higher, with the evidence."""
+        """ "A higher" / "B higher" when the rank test and the CI both say so, "no difference
+        detected" when neither does, else "inconclusive (…)" naming the one that does."""
         lo, hi = self.ci
-        if self.mannwhitney_p >= self.alpha and lo <= 0.0 <= hi:
-            return "no difference detected"
+        rank = self.mannwhitney_p < self.alpha
+        interval = not lo <= 0.0 <= hi
         higher = "B" if self.mean_diff > 0 else "A"
-        return f"{higher} higher"
+        if rank and interval:
+            return f"{higher} higher"
+        if not rank and not interval:
+            return "no difference detected"
+        by = "the bootstrap CI" if interval else "the rank test"
+        return f"inconclusive ({higher} higher by {by} only)"
 
 
 def per_seed_medians(episodes: pd.DataFrame, label: str) -> pd.Series:
@@ -189,10 +196,11 @@ def draw(comparisons: Sequence[Comparison], name_a: str, name_b: str, path: Path
             [0, 1], [f"A: {name_a}\n{n_a} seeds", f"B: {name_b}\n{n_b} seeds"], fontsize=8
         )
         lo, hi = c.ci
-        verdict = {"A higher": f"{name_a} higher", "B higher": f"{name_b} higher"}
+        verdict = c.verdict.replace("A higher", f"{name_a} higher")
+        verdict = verdict.replace("B higher", f"{name_b} higher")
         ax.set_title(
             f"{c.label}: B − A = {c.mean_diff:+.2f} [{lo:.2f}, {hi:.2f}]\n"
-            f"Mann–Whitney p = {c.mannwhitney_p:.2g}; {verdict.get(c.verdict, c.verdict)}",
+            f"Mann–Whitney p = {c.mannwhitney_p:.2g}\n{verdict}",
             fontsize=8,
         )
         ax.set_ylabel("per-seed median return")

@@ -166,9 +166,31 @@ def matrix(long: pd.DataFrame, columns: Iterable[str] | None = None) -> pd.DataF
     return m.reindex(index=rows, columns=cols)
 
 
-def heatmap(m: pd.DataFrame, ax=None, baselines: int = 0):
+def axis_labels(long: pd.DataFrame, m: pd.DataFrame) -> tuple[list[str], list[str]]:
+    """The heatmap's tick labels, which say what each cell is a median over: a policy row
+    its number of seeds ('smooth (td3) · 10 seeds'), a column its episodes per seed
+    ('impulsive\n100 ep.')."""
+    seeds = long[long["kind"] == "policy"].groupby("trained_on")["seeds"].max()
+    rows = [f"{r} · {seeds[r]} seed{'s' if seeds[r] != 1 else ''}" if r in seeds else str(r)
+            for r in m.index]  # fmt: skip
+    per_seed = (long["episodes"] // long["seeds"].clip(lower=1)).groupby(long["evaluated_on"])
+    cols = []
+    for c in m.columns:
+        n = sorted(set(per_seed.get_group(c))) if c in per_seed.groups else []
+        tail = "/".join(str(k) for k in n)
+        cols.append(disturbance_label(str(c)) + (f"\n{tail} ep." if tail else ""))
+    return rows, cols
+
+
+def heatmap(
+    m: pd.DataFrame,
+    ax=None,
+    baselines: int = 0,
+    labels: tuple[list[str], list[str]] | None = None,
+):
     """Draw the matrix ``m`` (rows trained on, columns evaluated on) with each cell's value;
-    the last ``baselines`` rows are set off by a line. Returns the axis."""
+    the last ``baselines`` rows are set off by a line; ``labels`` (rows, columns) replace
+    the index and column names as tick labels. Returns the axis."""
     import matplotlib.pyplot as plt
 
     if ax is None:
@@ -190,8 +212,12 @@ def heatmap(m: pd.DataFrame, ax=None, baselines: int = 0):
             text = "–" if not np.isfinite(v) else f"{v:.4g}" if abs(v) >= 1e4 else f"{v:.1f}"
             color = "white" if np.isfinite(v) and v < middle else "black"
             ax.text(j, i, text, ha="center", va="center", fontsize=7, color=color)
-    ax.set_xticks(range(values.shape[1]), [disturbance_label(str(c)) for c in m.columns])
-    ax.set_yticks(range(values.shape[0]), [str(r) for r in m.index])
+    row_names, col_names = labels or (
+        [str(r) for r in m.index],
+        [disturbance_label(str(c)) for c in m.columns],
+    )
+    ax.set_xticks(range(values.shape[1]), col_names)
+    ax.set_yticks(range(values.shape[0]), row_names)
     ax.tick_params(axis="x", labelrotation=30, labelsize=7)
     ax.tick_params(axis="y", labelsize=7)
     if 0 < baselines < values.shape[0]:
@@ -227,8 +253,11 @@ def draw(study: str | Path, out: Output) -> list[Path]:
 
     width = min(TEXT_WIDTH, 1.6 + 0.8 * len(cols))
     fig, ax = plt.subplots(figsize=(width, 1.2 + 0.32 * len(m)), layout="constrained")
-    heatmap(m, ax, baselines)
-    ax.set_title(f"{study.name}: median return over the paired episodes", fontsize=8)
+    heatmap(m, ax, baselines, axis_labels(long, m))
+    ax.set_title(
+        f"{study.name}: median return over seeds × episodes, the same episodes in every row",
+        fontsize=8,
+    )
     files = save(fig, out, f"{study.name}_heatmap")
     heading = (
         f"## {study.name}: transfer matrix\n\nMedian return (and interquartile range) of each "

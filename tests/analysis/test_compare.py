@@ -55,6 +55,20 @@ def test_same_distribution_is_no_difference_and_a_shift_is_detected():
     assert far.ci[0] < far.mean_diff < far.ci[1]
 
 
+def test_a_split_between_the_tests_is_inconclusive():
+    """The impulsive case of the population study: most of B's seeds a little lower, so the
+    CI of the mean difference excludes 0 while the rank test of ten seeds does not reject.
+    One rule: a difference is claimed only when both say so."""
+    level = np.arange(170.0, 180.0)  # ten seeds one apart
+    a = pd.DataFrame({"seed": range(10), "label": "smooth", "return": level})
+    b = a.assign(**{"return": level - 3.0})
+    c = compare_episodes(a, b, "smooth", n_boot=4000)
+    assert c.mannwhitney_p > 0.05 and c.ci[1] < 0.0
+    assert c.verdict == "inconclusive (A higher by the bootstrap CI only)"
+    far = compare_episodes(a, a.assign(**{"return": level - 12.0}), "smooth", n_boot=4000)
+    assert far.verdict == "A higher"
+
+
 def test_bootstrap_ci_covers_the_true_difference_at_its_level():
     rng = np.random.default_rng(3)
     hits, trials = 0, 200

@@ -262,6 +262,14 @@ def test_table_and_heatmap_report_the_medians_of_the_rows(written, tmp_path):
     assert m.loc["LQG", "smooth"] == pytest.approx(
         table.query("trained_on == 'LQG' and evaluated_on == 'smooth'")["median"].item()
     )
+    # the tick labels say what a cell is a median over: seeds per policy row, episodes per
+    # seed per column (this plan gives every disturbance, the gust too, EPISODES episodes)
+    rows_, cols_ = transfer.axis_labels(transfer.table(transfer.load_study(study)), m)
+    assert dict(zip(m.index, rows_, strict=True)) == {
+        "smooth": "smooth · 1 seed", "impulsive": "impulsive · 1 seed",
+        "LQG": "LQG", "no control": "no control",
+    }  # fmt: skip
+    assert cols_ == [f"smooth\n{EPISODES} ep.", f"impulsive\n{EPISODES} ep.", "1 − cos, 2c\n6 ep."]
 
 
 @pytest.mark.slow  # two smoke trainings and the CLI: ≈ 3 min on a busy 2-core host
