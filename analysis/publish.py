@@ -23,6 +23,12 @@ Nothing else: no models (``*.zip``), ``checkpoints/``, replay buffers, TensorBoa
 files, ``launch.log``, ``.lock`` or ``.hydra/hydra.yaml``. The list is an allow-list, so a
 file that a later version of the run folder adds is not published until it is named here.
 
+A transfer study below ``--runs`` (``python -m sweep.evaluate transfer``: a folder with a
+``transfer.json``, :mod:`analysis.transfer`) holds no models and is compact by nature; it
+is published whole but for its lock and temporary files and its unfinished tables: its
+``transfer.json``, every controller's ``source.json`` and each table that has its
+``meta.json`` (the ledger writes it last), with ``episodes.csv`` and ``series.csv``.
+
 Unfinished runs (``running``, ``interrupted``, ``failed``, no readable status) are skipped,
 one line each, unless ``--include-incomplete``. Publishing again updates what changed: a
 file is rewritten only when its bytes differ (through a temporary file in the same folder,
@@ -43,6 +49,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .load import find_runs
+from .transfer import SOURCE_FILE, STUDY_FILE, find_studies
 
 #: run-folder files published when present (relative to the run folder)
 RUN_FILES: tuple[str, ...] = (
@@ -204,6 +211,53 @@ def publish_run(
     return out
 
 
+def study_files(study: Path) -> list[str]:
+    """The files of transfer study ``study`` to publish (relative paths; module docstring):
+    the request, then per controller its ``source.json`` and its complete tables."""
+    keep = [STUDY_FILE] if (study / STUDY_FILE).is_file() else []
+    for source in sorted(study.rglob(SOURCE_FILE)):
+        entry = source.parent
+        keep.append(str(source.relative_to(study)))
+        for meta in sorted(entry.glob("*/meta.json")):
+            keep += [str((meta.parent / n).relative_to(study)) for n in FINAL_FILES
+                     if (meta.parent / n).is_file()]  # fmt: skip
+    return keep
+
+
+def _published_study_files(dest: Path) -> Iterator[str]:
+    """Files already published for a study: those of :func:`study_files`' shapes only."""
+    if (dest / STUDY_FILE).is_file():
+        yield STUDY_FILE
+    for source in dest.rglob(SOURCE_FILE):
+        yield str(source.relative_to(dest))
+        for table in source.parent.iterdir():
+            for name in FINAL_FILES if table.is_dir() else ():
+                if (table / name).is_file():
+                    yield str((table / name).relative_to(dest))
+
+
+def publish_study(study: Path, dest: Path, dry_run: bool = False) -> Published:
+    """Publish one transfer study into ``dest``: its files rewritten only where they
+    changed, and a published table the study no longer holds complete removed."""
+    keep = study_files(study)
+    out = Published(study, files=len(keep))
+    for rel in keep:
+        data = (study / rel).read_bytes()
+        out.size += len(data)
+        if dry_run:
+            out.written += not ((dest / rel).is_file() and (dest / rel).read_bytes() == data)
+        elif write_if_changed(dest / rel, data):
+            out.written += 1
+    stale = set(_published_study_files(dest)) - set(keep) if dest.is_dir() else set()
+    for rel in sorted(stale):
+        out.removed += 1
+        if not dry_run:
+            (dest / rel).unlink()
+            if not any((dest / rel).parent.iterdir()):
+                (dest / rel).parent.rmdir()
+    return out
+
+
 def publish(
     runs_dir: Path,
     dest: Path,
@@ -237,11 +291,27 @@ def publish(
         )
         for note in res.left_out:
             echo(f"  left out {note}")
-    total = sum(r.size for r in done)
+    studies = []
+    for study in find_studies(root):
+        rel = study.relative_to(root)
+        res = publish_study(study, dest / rel, dry_run)
+        studies.append(res)
+        tables = sum(1 for f in study_files(study) if f.endswith("/meta.json"))
+        locked = (study / ".lock").exists()
+        echo(
+            f"{'would copy' if dry_run else 'copied'} transfer study {rel}: {tables} tables, "
+            f"{res.files} files, {res.size / MB:.2f} MB, {res.written} written, "
+            f"{res.files - res.written} unchanged"
+            + (f", {res.removed} removed" if res.removed else "")
+            + (", locked (.lock: a study may still be writing; publish again later)" * locked)
+        )
+    total = sum(r.size for r in done) + sum(r.size for r in studies)
     echo(
-        f"published {len(done)} of {len(runs)} run folders from {runs_dir} to {dest}"
+        f"published {len(done)} of {len(runs)} run folders"
+        + (f" and {len(studies)} transfer studies" if studies else "")
+        + f" from {runs_dir} to {dest}"
         + (f" ({skipped} unfinished skipped)" if skipped else "")
-        + f": {sum(r.written for r in done)} files written, "
+        + f": {sum(r.written for r in (*done, *studies))} files written, "
         f"total {total / MB:.2f} MB"
     )
     return done

@@ -316,3 +316,46 @@ def test_two_sweeps_of_one_cell_stay_two_rows():
     one = transfer.table(episodes("sb3", 0, 100.0))
     assert list(one["trained_on"]) == ["smooth"]
     assert transfer.table(transfer.load_study("/nonexistent")).empty
+
+
+def test_publish_copies_the_complete_tables_and_draws_the_same(written, tmp_path, capsys):
+    """``analysis publish`` copies a transfer study (no models in it): the request, the
+    source records and the complete tables, never a lock, a temporary file or a table
+    without its meta.json; the copy draws the same table, and a republish follows a table
+    the study lost."""
+    from analysis import transfer
+    from analysis.__main__ import main as analysis_main
+    from analysis.registry import Output
+
+    runs = tmp_path / "runs"
+    shutil.copytree(written[0], runs / "wagner_transfer")
+    study = runs / "wagner_transfer"
+    (study / ".lock").write_text("")
+    half = study / "baselines/lqg/impulsive"
+    (half / ".episodes.csv.abc.tmp").write_text("half")
+    unfinished = study / "baselines/none/smooth"
+    (unfinished / "meta.json").unlink()  # a table cut short before its meta.json
+    dest = tmp_path / "published"
+    assert analysis_main(["publish", "--runs", str(runs), "--to", str(dest)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    tables = len(list(study.rglob("meta.json")))
+    assert any(f"copied transfer study wagner_transfer: {tables} tables" in ln for ln in lines)
+    assert "and 1 transfer studies" in lines[-1]
+    got = {str(p.relative_to(dest / "wagner_transfer")) for p in dest.rglob("*") if p.is_file()}
+    assert "transfer.json" in got and ".lock" not in got
+    assert not any(".tmp" in f for f in got)
+    assert not any(f.startswith("baselines/none/smooth/") for f in got)
+    assert len([f for f in got if f.endswith("/meta.json")]) == tables
+    assert len([f for f in got if f.endswith("source.json")]) == 4  # 2 policies, 2 baselines
+
+    def drawn(folder: Path, out: str) -> str:
+        transfer.draw(folder, Output(tmp_path / out, ("png",)))
+        return (tmp_path / out / "wagner_transfer_table.md").read_text()
+
+    assert drawn(dest / "wagner_transfer", "b") == drawn(study, "a")
+    # the study loses a table: published again, the copy loses it too
+    shutil.rmtree(study / "baselines/lqg/smooth")
+    assert analysis_main(["publish", "--runs", str(runs), "--to", str(dest)]) == 0
+    assert "3 removed" in capsys.readouterr().out
+    assert not (dest / "wagner_transfer/baselines/lqg/smooth").exists()
+    assert drawn(dest / "wagner_transfer", "d") == drawn(study, "c")

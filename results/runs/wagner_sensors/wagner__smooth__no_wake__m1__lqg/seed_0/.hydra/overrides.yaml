@@ -1,0 +1,6 @@
+- experiment=wagner_sensors
+- agent=lqg
+- obs=no_wake
+- memory=1
+- runs_dir=runs/sensors
+- progress=log
