@@ -90,12 +90,15 @@ class Runs:
 def _pending(open_runs: list[Run]) -> str:
     if not open_runs:
         return ""
+    # the state a run folder last recorded: a published copy of a "running" run is a
+    # snapshot, not a run in progress, so the line says "unfinished" and quotes the state
     parts = [
         f"{r.cell.get('obs')} seed {r.cell.get('seed')} at {r.status.get('steps', '?')}/"
-        f"{r.status.get('total_steps', r.cell.get('total_steps', '?'))} steps"
+        f"{r.status.get('total_steps', r.cell.get('total_steps', '?'))} steps "
+        f"(recorded state: {r.status.get('state') or 'unknown'})"
         for r in sorted(open_runs, key=lambda r: (str(r.cell.get("obs")), r.cell.get("seed") or 0))
     ]
-    return "running: " + ", ".join(parts)
+    return "unfinished: " + ", ".join(parts)
 
 
 # ---------------------------------------------------------------------------------------

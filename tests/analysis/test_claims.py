@@ -89,7 +89,9 @@ def test_unfinished_runs_are_counted_not_used(tmp_path):
     )
     rows = _rows(tmp_path)
     pressure = rows["viscous, representative episode: RL with pressure ≥ RL without"][0]
-    assert pressure.verdict == "not measured: running: pressure seed 0 at 23000/100000 steps"
+    assert pressure.verdict == (
+        "not measured: unfinished: pressure seed 0 at 23000/100000 steps (recorded state: running)"
+    )
     assert pressure.ours == "—"
 
 
