@@ -119,6 +119,18 @@ def table(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame]) -> pd.DataFrame
     return pd.DataFrame(rows)
 
 
+def _with_seeds(label: str, episodes: pd.DataFrame) -> str:
+    """A tick label with the number of seeds (run folders) its box pools."""
+    n = episodes["run"].nunique()
+    return f"{label}\n{n} seed{'' if n == 1 else 's'}"
+
+
+def _per_seed(episodes: pd.DataFrame) -> str:
+    """'100 episodes per seed' (or the counts found, '30/100')."""
+    counts = sorted(set(episodes.groupby(["run", "label"]).size()))
+    return "/".join(str(c) for c in counts) + " episodes per seed"
+
+
 def draw_layouts(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame], evaluated: str, ax=None):
     """One panel: a box per layout of the returns on ``evaluated``, then a box per reference
     (LQG red, full wake violet) with its median as a dashed line across. Returns the axis."""
@@ -131,14 +143,15 @@ def draw_layouts(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame], evaluate
     samples = [on[on["sensors"] == s]["return"].to_numpy(float) for s in layouts]
     shades = {1: (0.4, 0.7, 1.0), 2: BLUE, 3: (0.0, 0.3, 0.6)}
     colors = [shades.get(len(s), (0.0, 0.3, 0.6)) for s in layouts]
-    labels = [layout_label(s) for s in layouts]
+    labels = [_with_seeds(layout_label(s), on[on["sensors"] == s]) for s in layouts]
     styles = {"LQG": RED, "full wake": VIOLET}
     for label, df in refs.items():
-        r = df[df["label"] == evaluated]["return"].to_numpy(float)
+        mine = df[df["label"] == evaluated]
+        r = mine["return"].to_numpy(float)
         if r.size:
             samples.append(r)
             colors.append(styles.get(label, BLACK))
-            labels.append(label)
+            labels.append(_with_seeds(label, mine))
             ax.axhline(np.median(r), color=colors[-1], linestyle="--", linewidth=0.8,
                        label=f"{label} (median)")  # fmt: skip
     positions = list(range(len(samples)))
@@ -172,7 +185,11 @@ def draw(data: RunData, out: Output, name: str = NAME) -> list[Path]:
     )
     for ax, d in zip(axes[0], dists, strict=True):
         draw_layouts(episodes, refs, d, ax)
-    fig.suptitle(f"{name}: TD3, memory 2, by pressure-sensor layout", fontsize=9)
+    fig.suptitle(
+        f"{name}: TD3, memory 2, by pressure-sensor layout; boxes over every final episode "
+        f"({_per_seed(episodes)}), whiskers min–max",
+        fontsize=8,
+    )
     files = save(fig, out, f"{name}_layouts")
     numbers = table(episodes, refs)
     text = numbers.copy()

@@ -48,7 +48,7 @@ def finals(level: float, seed: int) -> dict:
 def tree(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("sensors")
     for obs, (where, level) in LAYOUTS.items():
-        for s in SEEDS:
+        for s in SEEDS[:2] if obs == "pressure_c90" else SEEDS:  # one layout short a seed
             d = write_run(root, "wagner_sensors", "wagner", "smooth", obs, 2, "td3", s,
                           finals=finals(level, s))  # fmt: skip
             if where is not None:
@@ -104,13 +104,14 @@ def test_figure_and_table_files(tree, tmp_path):
         "full wake (median)": pytest.approx(182.0 + 1.75),
     }
     assert [t.get_text() for t in ax.get_xticklabels()] == [
-        "50 %",
-        "90 %",
-        "50, 75 %",
-        "25, 50, 75 %",
-        "LQG",
-        "full wake",
+        "50 %\n3 seeds",
+        "90 %\n2 seeds",
+        "50, 75 %\n3 seeds",
+        "25, 50, 75 %\n3 seeds",
+        "LQG\n1 seed",
+        "full wake\n3 seeds",
     ]
+    assert sensors._per_seed(ep) == f"{EPISODES} episodes per seed"
     plt.close("all")
 
 
