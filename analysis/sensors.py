@@ -122,7 +122,7 @@ def table(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame]) -> pd.DataFrame
 def _with_seeds(label: str, episodes: pd.DataFrame) -> str:
     """A tick label with the number of seeds (run folders) its box pools."""
     n = episodes["run"].nunique()
-    return f"{label}\n{n} seed{'' if n == 1 else 's'}"
+    return f"{label} · {n} seed{'' if n == 1 else 's'}"
 
 
 def _per_seed(episodes: pd.DataFrame) -> str:
@@ -186,7 +186,7 @@ def draw(data: RunData, out: Output, name: str = NAME) -> list[Path]:
     for ax, d in zip(axes[0], dists, strict=True):
         draw_layouts(episodes, refs, d, ax)
     fig.suptitle(
-        f"{name}: TD3, memory 2, by pressure-sensor layout; boxes over every final episode "
+        f"{name}: TD3, memory 2, by pressure-sensor layout\nboxes over every final episode "
         f"({_per_seed(episodes)}), whiskers min–max",
         fontsize=8,
     )

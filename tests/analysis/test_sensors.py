@@ -104,12 +104,12 @@ def test_figure_and_table_files(tree, tmp_path):
         "full wake (median)": pytest.approx(182.0 + 1.75),
     }
     assert [t.get_text() for t in ax.get_xticklabels()] == [
-        "50 %\n3 seeds",
-        "90 %\n2 seeds",
-        "50, 75 %\n3 seeds",
-        "25, 50, 75 %\n3 seeds",
-        "LQG\n1 seed",
-        "full wake\n3 seeds",
+        "50 % · 3 seeds",
+        "90 % · 2 seeds",
+        "50, 75 % · 3 seeds",
+        "25, 50, 75 % · 3 seeds",
+        "LQG · 1 seed",
+        "full wake · 3 seeds",
     ]
     assert sensors._per_seed(ep) == f"{EPISODES} episodes per seed"
     plt.close("all")
