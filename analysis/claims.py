@@ -21,10 +21,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from .compare import compare_episodes
-from .load import Run, find_runs, load_episodes
+from .load import Run, engine_of, find_runs, load_episodes
 
 BEGIN = "<!-- claims:begin (python -m analysis claims --runs results/runs --write README.md) -->"
 END = "<!-- claims:end -->"
@@ -37,16 +36,6 @@ class Row:
     ours: str
     budget: str
     verdict: str
-
-
-def engine_of(run: Run) -> str:
-    """``engine.name`` of the run's ``config.yaml`` (``sb3`` when absent)."""
-    try:
-        doc = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
-    except (OSError, yaml.YAMLError):
-        return "sb3"
-    engine = doc.get("engine") or {}
-    return str(engine.get("name", "sb3")) if isinstance(engine, dict) else "sb3"
 
 
 def _match(run: Run, **keys: object) -> bool:

@@ -386,3 +386,17 @@ def load_all(
         incomplete,
         include_incomplete,
     )
+
+
+def engine_of(run: Run | str | Path) -> str:
+    """``engine.name`` of a run folder's ``config.yaml`` (``sb3`` when absent or unreadable):
+    the engine is not a cell key, so two sweeps of one cell may differ by it alone."""
+    import yaml
+
+    folder = run.path if isinstance(run, Run) else Path(run)
+    try:
+        doc = yaml.safe_load((folder / "config.yaml").read_text()) or {}
+    except (OSError, yaml.YAMLError):
+        return "sb3"
+    engine = doc.get("engine") or {}
+    return str(engine.get("name", "sb3")) if isinstance(engine, dict) else "sb3"

@@ -1,6 +1,7 @@
 """The sensor-placement study (docs/studies.md, ``experiment=wagner_sensors``): the return of
 the agents of each pressure layout, with the LQG controller and the full-wake agent of the
-same study as references.
+same study as references (or, where the study has none, the same full-wake cell of another
+experiment evaluated on the same episodes: :func:`references`).
 
 A layout is read from each run's ``config.yaml`` (``obs.sensors``, chord positions
 x̂ ∈ (−½, ½)); the name ``pressure_c25_c75`` (percent chord) stands in where that file says
@@ -20,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from . import plots
-from .load import RunData
+from .load import RunData, engine_of
 from .registry import Output, save
 from .style import BLACK, BLUE, RED, TEXT_WIDTH, VIOLET, disturbance_label
 
@@ -67,17 +68,50 @@ def layout_episodes(data: RunData, name: str = NAME) -> pd.DataFrame:
     return ep
 
 
+def _same_episodes(a: pd.DataFrame, b: pd.DataFrame) -> bool:
+    """Whether ``b`` holds, for every final-evaluation label of ``a``, the same episode
+    seeds as ``a`` (so that their returns are paired)."""
+    for label, g in a.groupby("label"):
+        other = b[b["label"] == label]
+        if other.empty or set(other["episode_seed"]) != set(g["episode_seed"]):
+            return False
+    return True
+
+
 def references(data: RunData, name: str = NAME) -> dict[str, pd.DataFrame]:
     """The reference rows of experiment ``name``: ``LQG`` (agent lqg; those of
-    ``wagner_baselines`` when ``name`` has none) and ``full wake`` (the TD3 full-wake agent)."""
+    ``wagner_baselines`` when ``name`` has none) and ``full wake`` (the TD3 full-wake agent).
+
+    When ``name`` holds no full-wake agent, the same cell of another experiment stands in
+    (smooth-trained TD3, full wake, memory 2, at the layouts' training budget and with their
+    engine, evaluated on the same episode seeds: ``wagner_boxplots``' smooth column is that
+    cell), under the
+    label ``full wake (<its name>)``; the one with the most seeds, then by name."""
     ep = data.episodes
     if ep.empty:
         return {}
     lqg = ep[(ep["name"] == name) & (ep["agent"] == "lqg")]
     if lqg.empty:
         lqg = ep[(ep["name"] == "wagner_baselines") & (ep["agent"] == "lqg")]
-    full = ep[(ep["name"] == name) & (ep["agent"] == "td3") & (ep["obs"] == "full_wake")]
-    return {k: v for k, v in (("LQG", lqg), ("full wake", full)) if not v.empty}
+    cell = (ep["agent"] == "td3") & (ep["obs"] == "full_wake")
+    full = ep[(ep["name"] == name) & cell]
+    refs = {"LQG": lqg, "full wake": full}
+    if full.empty:
+        layouts = layout_episodes(data, name)
+        budgets = set(layouts["total_steps"]) if not layouts.empty else set()
+        same_cell = ep[cell & (ep["name"] != name) & (ep["disturbance"] == "smooth")
+                       & (ep["memory"] == 2) & ep["total_steps"].isin(budgets)]  # fmt: skip
+        engines = {engine_of(r) for r in layouts["run"].unique()} if not layouts.empty else set()
+        same_cell = same_cell[same_cell["run"].map(lambda r: engine_of(r) in engines)]
+        found = [
+            (g["run"].nunique(), other, g)
+            for other, g in same_cell.groupby("name")
+            if _same_episodes(layouts, g)
+        ]
+        if found:
+            _, other, g = sorted(found, key=lambda t: (-t[0], str(t[1])))[0]
+            refs = {"LQG": lqg, f"full wake ({other})": g}
+    return {k: v for k, v in refs.items() if not v.empty}
 
 
 def order(episodes: pd.DataFrame) -> list[tuple[float, ...]]:
@@ -144,13 +178,12 @@ def draw_layouts(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame], evaluate
     shades = {1: (0.4, 0.7, 1.0), 2: BLUE, 3: (0.0, 0.3, 0.6)}
     colors = [shades.get(len(s), (0.0, 0.3, 0.6)) for s in layouts]
     labels = [_with_seeds(layout_label(s), on[on["sensors"] == s]) for s in layouts]
-    styles = {"LQG": RED, "full wake": VIOLET}
     for label, df in refs.items():
         mine = df[df["label"] == evaluated]
         r = mine["return"].to_numpy(float)
         if r.size:
             samples.append(r)
-            colors.append(styles.get(label, BLACK))
+            colors.append(RED if label == "LQG" else VIOLET if "full wake" in label else BLACK)
             labels.append(_with_seeds(label, mine))
             ax.axhline(np.median(r), color=colors[-1], linestyle="--", linewidth=0.8,
                        label=f"{label} (median)")  # fmt: skip

@@ -119,3 +119,43 @@ def test_python_m_analysis_draws_it(tree, tmp_path, capsys):
     assert analysis_main(["--runs", str(tree), "--out", str(tmp_path), "--formats", "png"]) == 0
     assert (tmp_path / "wagner_sensors_layouts.png").exists()
     assert "wagner_sensors_layouts" in capsys.readouterr().out
+
+
+def test_full_wake_reference_from_another_experiment_on_the_same_episodes(tmp_path):
+    """A study without its own full-wake agent borrows that cell from another experiment,
+    named on the figure, but only one evaluated on the same episode seeds, trained on the
+    smooth disturbance with memory 2 by the layouts' engine: the most seeds wins."""
+    root = tmp_path / "runs"
+    for s in SEEDS[:2]:
+        write_run(root, "wagner_sensors", "wagner", "smooth", "pressure_c50", 2, "td3", s,
+                  finals=finals(170.0, s))  # fmt: skip
+    for s in SEEDS:  # the same cell, the same episodes: the reference
+        write_run(root, "popstudy_sb3", "wagner", "smooth", "full_wake", 2, "td3", s,
+                  finals=finals(180.0, s))  # fmt: skip
+    shifted = {
+        d: (episodes(190.0, 0, d).assign(episode_seed=lambda f: f["episode_seed"] + 500), None,
+            None)
+        for d in ("smooth", "impulsive")
+    }  # fmt: skip
+    for s in (*SEEDS, 3):  # more seeds, but other episodes: not paired, never chosen
+        write_run(root, "elsewhere", "wagner", "smooth", "full_wake", 2, "td3", s,
+                  finals=shifted)  # fmt: skip
+    for s in (*SEEDS, 3):  # the population engine's sweep of the cell: another engine
+        run = write_run(root, "a_population", "wagner", "smooth", "full_wake", 2, "td3", s,
+                        finals=finals(175.0, s))  # fmt: skip
+        doc = yaml.safe_load((run / "config.yaml").read_text())
+        doc["engine"] = {"name": "population"}
+        (run / "config.yaml").write_text(yaml.safe_dump(doc))
+    for s in (*SEEDS, 3):  # other training disturbance: another cell
+        write_run(root, "impulsive_cell", "wagner", "impulsive", "full_wake", 2, "td3", s,
+                  finals=finals(150.0, s))  # fmt: skip
+    refs = sensors.references(load_all(root))
+    assert list(refs) == ["full wake (popstudy_sb3)"]
+    ref = refs["full wake (popstudy_sb3)"]
+    assert ref["run"].nunique() == 3
+    assert np.median(ref[ref["label"] == "smooth"]["return"]) == pytest.approx(180.0 + 2 + 1.75)
+    ax = sensors.draw_layouts(sensors.layout_episodes(load_all(root)), refs, "smooth")
+    assert [t.get_text() for t in ax.get_xticklabels()][-1] == "full wake (popstudy_sb3) · 3 seeds"
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
