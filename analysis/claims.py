@@ -95,12 +95,13 @@ def _pending(open_runs: list[Run]) -> str:
 
 
 def _viscous_rl(runs: Runs, obs: str, label: str) -> dict[int, pd.Series]:
-    """Per training budget: the label's return of each finished two-pulse RL seed."""
+    """Per training budget: the label's return of each finished two-pulse RL policy (run
+    folder: two sweeps of one seed are two policies, never averaged into one)."""
     done, _ = runs.select(env="viscous", agent="td3", disturbance="two_pulses", obs=obs, memory=4)
     frame = runs.frame(done, label)
     out: dict[int, pd.Series] = {}
     for total, g in frame.groupby("total_steps"):
-        out[int(total)] = g.groupby("seed")["return"].mean()
+        out[int(total)] = g.groupby("run")["return"].mean()  # one value per policy
     return out
 
 
@@ -224,20 +225,25 @@ def claim_wagner_smooth(runs: Runs) -> list[Row]:
         if same.empty:
             break
         level = float(same["return"].median())
-        seeds = g.groupby("seed")["return"].median()
+        # one median per policy (run folder): two sweeps of one seed (a gallery and a study
+        # of the same cell) are two policies, counted as such
+        seeds = g.groupby("run")["return"].median()
+        distinct = g["seed"].nunique()
+        word = "seed" if distinct == len(seeds) else "policie"
         shared = same["episode_seed"].nunique()
         ours = (
             f"{g['return'].median():.1f} vs {level:.1f} on the same {shared} episodes "
-            f"({(seeds > level).sum()} of {len(seeds)} seeds above)"
+            f"({(seeds > level).sum()} of {len(seeds)} {word}s above)"
         )
         verdict = "holds" if g["return"].median() >= level else "does not hold"
         per_seed = len(g) // len(seeds)
+        count = _n(len(seeds), word) + ("" if word == "seed" else f" of {_n(distinct, 'seed')}")
         rows.append(
             Row(
                 claim,
                 paper,
                 ours,
-                f"{_steps(int(total))} steps, {_n(len(seeds), 'seed')} × {per_seed} episodes",
+                f"{_steps(int(total))} steps, {count} × {per_seed} episodes",
                 verdict,
             )
         )

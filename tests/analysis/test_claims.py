@@ -163,3 +163,23 @@ def test_readme_box_is_what_the_published_runs_give():
     assert BEGIN in readme and END in readme
     box = render(claims_table(ROOT / "results" / "runs"), "results/runs")
     assert replace_box(readme, box) == readme
+
+
+def test_two_sweeps_of_one_seed_are_two_policies(tmp_path):
+    """A gallery and a study of the same Wagner cell, seeds 0–2 each: six policies, each
+    with its own median, never one median per seed over two policies' episodes."""
+    levels = {"gallery": [180.0, 181.0, 182.0], "study": [170.0, 171.0, 172.0]}
+    for name, per_seed in levels.items():
+        for seed, level in enumerate(per_seed):
+            finals = {"smooth": (episodes(np.full(30, level)), None, None)}
+            run = write_run(tmp_path, name, "wagner", "smooth", "full_wake", 2, "td3", seed,
+                            finals=finals)  # fmt: skip
+            _set(run, total_steps=50_000)
+    write_run(tmp_path, "b", "wagner", "mixed", "no_wake", 1, "lqg", 0,
+              finals={"smooth": (episodes(np.full(30, 175.0)), None, None)})  # fmt: skip
+    row = {r.claim: r for r in claims_table(tmp_path)}[
+        "Wagner, smooth episodes: RL trained on smooth ≥ LQG (median)"
+    ]
+    assert row.budget == "5·10^4 steps, 6 policies of 3 seeds × 30 episodes"
+    # pooled per seed over both sweeps the medians would be 175, 176, 177: "2 of 3 seeds"
+    assert "(3 of 6 policies above)" in row.ours
