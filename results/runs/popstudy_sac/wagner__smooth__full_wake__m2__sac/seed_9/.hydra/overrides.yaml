@@ -1,0 +1,8 @@
+- experiment=wagner_boxplots
+- name=popstudy_sac
+- scale=quick
+- disturbance=smooth
+- agent=sac
+- runs_dir=runs/popstudy
+- seed=9
+- progress=log
