@@ -133,6 +133,27 @@ def test_two_sensors_determine_both_pressure_parts():
     assert np.linalg.cond(basis) < 20  # well conditioned: the two parts are separable
 
 
+def test_a_sensor_at_a_quarter_chord_reads_only_the_lift():
+    """At 25 % chord (x̂ = −¼) the two pressure shapes, each normalised by its integral, are
+    equal, so Δp there is a fixed multiple of the lift, which every observation set already
+    holds; at 75 % (or 50 %) the mix differs from the lift's, and one sensor with the lift
+    determines both parts (docs/results.md, "Sensor placement")."""
+    m = WagnerModel()
+    rng = np.random.default_rng(5)
+    x, u = rng.normal(size=(20, 6)), rng.normal(size=(20, 2))
+    p = m.pressure(x, u, np.array([-0.25, 0.0, 0.25]))
+    lift = m.lift_added_mass(x, u) + m.lift_circulatory(x)
+    quarter = p[:, 0] / lift
+    np.testing.assert_allclose(quarter, quarter[0], rtol=1e-9)
+    for k in (1, 2):  # not proportional: both parts follow from it and the lift
+        other = p[:, k] / lift
+        assert np.std(other) > 0.1 * np.abs(np.mean(other))
+        parts = np.linalg.lstsq(
+            np.stack([m.lift_added_mass(x, u), m.lift_circulatory(x)], axis=1), p[:, k], rcond=None
+        )[0]
+        assert abs(parts[0] - parts[1]) > 0.2 * abs(parts).max()  # weights differ: independent
+
+
 def test_sensors_off_the_plate_are_rejected():
     with pytest.raises(ValueError, match="inside the plate"):
         pressure_basis(np.array([0.0, 0.5]))
