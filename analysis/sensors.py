@@ -196,9 +196,7 @@ def draw_layouts(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame], evaluate
     ax.set_xlabel("pressure sensors (percent chord)")
     ax.set_ylabel("return")
     ax.set_title(f"evaluated on {disturbance_label(evaluated)}", fontsize=8)
-    if len(samples) > len(layouts):
-        ax.legend(fontsize=6, loc="best")
-    return ax
+    return ax  # no legend: the references are named on the axis, their lines share the colours
 
 
 def draw(data: RunData, out: Output, name: str = NAME) -> list[Path]:
@@ -214,13 +212,13 @@ def draw(data: RunData, out: Output, name: str = NAME) -> list[Path]:
     dists = [d for d in EVALUATED if d in set(episodes["label"])]
     dists += [d for d in dict.fromkeys(episodes["label"]) if d not in dists]
     fig, axes = plt.subplots(
-        1, len(dists), figsize=(TEXT_WIDTH, 3.0), layout="constrained", squeeze=False
+        1, len(dists), figsize=(TEXT_WIDTH, 3.8), layout="constrained", squeeze=False
     )
     for ax, d in zip(axes[0], dists, strict=True):
         draw_layouts(episodes, refs, d, ax)
     fig.suptitle(
         f"{name}: TD3, memory 2, by pressure-sensor layout\nboxes over every final episode "
-        f"({_per_seed(episodes)}), whiskers min–max",
+        f"({_per_seed(episodes)}), whiskers min–max; dashed: the references' medians",
         fontsize=8,
     )
     files = save(fig, out, f"{name}_layouts")
