@@ -183,23 +183,28 @@ def _published_files(dest_run: Path) -> Iterator[str]:
                     yield f"final/{label.name}/{name}"
 
 
+def _copy(src: Path, dest: Path, keep: Sequence[str], out: Published, dry_run: bool) -> None:
+    """Copy the files ``keep`` of ``src`` into ``dest`` where their bytes differ (the launch
+    record written relative), counting size and writes into ``out``."""
+    for rel in keep:
+        dst = dest / rel
+        data = (src / rel).read_bytes()
+        if rel in RECORD_FILES:
+            data = relative_record(data.decode()).encode()
+        out.size += len(data)
+        if dry_run:
+            out.written += not (dst.is_file() and dst.read_bytes() == data)
+        elif write_if_changed(dst, data):
+            out.written += 1
+
+
 def publish_run(
     run: Path, dest_run: Path, max_npz_bytes: int = MAX_NPZ_BYTES, dry_run: bool = False
 ) -> Published:
     """Publish one run folder into ``dest_run`` (see the module docstring)."""
     keep, left_out = compact_files(run, max_npz_bytes)
     out = Published(run, files=len(keep), left_out=left_out)
-    for rel in keep:
-        dst = dest_run / rel
-        data = (run / rel).read_bytes()
-        if rel in RECORD_FILES:
-            data = relative_record(data.decode()).encode()
-        out.size += len(data)
-        if dry_run:
-            same = dst.is_file() and dst.read_bytes() == data
-            out.written += not same
-        elif write_if_changed(dst, data):
-            out.written += 1
+    _copy(run, dest_run, keep, out, dry_run)
     for rel in set(_published_files(dest_run)) - set(keep):
         out.removed += 1
         if not dry_run:
@@ -241,13 +246,7 @@ def publish_study(study: Path, dest: Path, dry_run: bool = False) -> Published:
     changed, and a published table the study no longer holds complete removed."""
     keep = study_files(study)
     out = Published(study, files=len(keep))
-    for rel in keep:
-        data = (study / rel).read_bytes()
-        out.size += len(data)
-        if dry_run:
-            out.written += not ((dest / rel).is_file() and (dest / rel).read_bytes() == data)
-        elif write_if_changed(dest / rel, data):
-            out.written += 1
+    _copy(study, dest, keep, out, dry_run)
     stale = set(_published_study_files(dest)) - set(keep) if dest.is_dir() else set()
     for rel in sorted(stale):
         out.removed += 1
