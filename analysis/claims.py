@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 from .compare import compare_episodes
 from .load import Run, engine_of, find_runs, load_episodes
@@ -207,19 +208,27 @@ def claim_extreme(runs: Runs) -> list[Row]:
 
 
 # ---------------------------------------------------------------------------------------
-# Wagner: smooth-trained RL against LQG; the population engine against SB3
+# Wagner: smooth- and impulsive-trained RL against LQG; the population engine against SB3
 
 
-def claim_wagner_smooth(runs: Runs) -> list[Row]:
-    claim = "Wagner, smooth episodes: RL trained on smooth ≥ LQG (median)"
-    paper = "exceeds LQG (figure; 10 seeds × 100 episodes, 10^6 steps)"
+def _wagner_vs_lqg(
+    runs: Runs,
+    disturbance: str,
+    label: str,
+    claim: str,
+    paper: str,
+    verdict: Callable[[float, pd.Series, float], str],
+) -> list[Row]:
+    """RL of the Wagner boxplot cell trained on ``disturbance`` against LQG on the same
+    ``label`` episodes, per training budget: ``verdict(pooled median, per-policy medians,
+    LQG's median)``."""
     done, open_ = runs.select(
-        env="wagner", agent="td3", disturbance="smooth", obs="full_wake", memory=2
+        env="wagner", agent="td3", disturbance=disturbance, obs="full_wake", memory=2
     )
     lqg, _ = runs.select(env="wagner", agent="lqg")
-    lq = runs.frame(lqg, "smooth")
+    lq = runs.frame(lqg, label)
     rows = []
-    rl = runs.frame(done, "smooth")
+    rl = runs.frame(done, label)
     for total, g in rl.groupby("total_steps"):
         same = lq[lq["episode_seed"].isin(set(g["episode_seed"]))]  # LQG on RL's episodes
         if same.empty:
@@ -231,11 +240,11 @@ def claim_wagner_smooth(runs: Runs) -> list[Row]:
         distinct = g["seed"].nunique()
         word = "seed" if distinct == len(seeds) else "policie"
         shared = same["episode_seed"].nunique()
+        pooled = float(g["return"].median())
         ours = (
-            f"{g['return'].median():.1f} vs {level:.1f} on the same {shared} episodes "
+            f"{pooled:.1f} vs {level:.1f} on the same {shared} episodes "
             f"({(seeds > level).sum()} of {len(seeds)} {word}s above)"
         )
-        verdict = "holds" if g["return"].median() >= level else "does not hold"
         per_seed = len(g) // len(seeds)
         count = _n(len(seeds), word) + ("" if word == "seed" else f" of {_n(distinct, 'seed')}")
         rows.append(
@@ -244,13 +253,50 @@ def claim_wagner_smooth(runs: Runs) -> list[Row]:
                 paper,
                 ours,
                 f"{_steps(int(total))} steps, {count} × {per_seed} episodes",
-                verdict,
+                verdict(pooled, seeds, level),
             )
         )
     if not rows:
         why = "no finished LQG run" if lq.empty else (_pending(open_) or "no finished run")
         rows.append(Row(claim, paper, "—", "—", f"not measured: {why}"))
     return rows
+
+
+def claim_wagner_smooth(runs: Runs) -> list[Row]:
+    """Exceeds: RL's pooled median at or above LQG's on the same episodes."""
+    return _wagner_vs_lqg(
+        runs,
+        "smooth",
+        "smooth",
+        "Wagner, smooth episodes: RL trained on smooth ≥ LQG (median)",
+        "exceeds LQG (figure; 10 seeds × 100 episodes, 10^6 steps)",
+        lambda pooled, _, level: "holds" if pooled >= level else "does not hold",
+    )
+
+
+def _matches(pooled: float, seeds: pd.Series, level: float) -> str:
+    """Matches: the policies' medians are not below LQG's by a one-sided Wilcoxon
+    signed-rank test at the 5 % level (above it, or level with it, holds)."""
+    if pooled >= level:
+        return "holds"
+    if len(seeds) < 2:
+        return "not measured: one policy (a rank test needs 2 or more)"
+    p = float(stats.wilcoxon(seeds.to_numpy() - level, alternative="less").pvalue)
+    if p < 0.05:
+        return f"does not hold (below LQG: Wilcoxon p = {p:.2g})"
+    return f"holds (not detectably below LQG: Wilcoxon p = {p:.2f})"
+
+
+def claim_wagner_impulsive(runs: Runs) -> list[Row]:
+    return _wagner_vs_lqg(
+        runs,
+        "impulsive",
+        "impulsive",
+        "Wagner, impulsive episodes: RL trained on impulsive matches LQG (median; "
+        "one-sided rank test of the policies' medians)",
+        "matches LQG (figure; 10 seeds × 100 episodes, 10^6 steps)",
+        _matches,
+    )
 
 
 def claim_population(runs: Runs) -> list[Row]:
@@ -301,6 +347,7 @@ CLAIMS: tuple[Callable[[Runs], list[Row]], ...] = (
     claim_representative,
     claim_extreme,
     claim_wagner_smooth,
+    claim_wagner_impulsive,
     claim_population,
 )
 

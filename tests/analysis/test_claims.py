@@ -183,3 +183,39 @@ def test_two_sweeps_of_one_seed_are_two_policies(tmp_path):
     assert row.budget == "5·10^4 steps, 6 policies of 3 seeds × 30 episodes"
     # pooled per seed over both sweeps the medians would be 175, 176, 177: "2 of 3 seeds"
     assert "(3 of 6 policies above)" in row.ours
+
+
+@pytest.mark.parametrize(
+    ("levels", "verdict"),
+    [
+        # all five below: the exact one-sided p is 1/2^5 = 0.031
+        ([180.0, 181.0, 182.0, 183.0, 184.0], "does not hold (below LQG: Wilcoxon p = 0.031)"),
+        ([184.0, 186.0, 187.0, 191.0, 192.0], "holds (not detectably below LQG: Wilcoxon p = "),
+        ([190.0, 191.0, 192.0, 193.0, 194.0], "holds"),
+    ],
+)
+def test_the_impulsive_claim_is_a_rank_test_against_lqg(tmp_path, levels, verdict):
+    """Trained on impulsive, RL "matches" LQG unless its policies' medians are below LQG's
+    (189) by a one-sided Wilcoxon test; the smooth-trained cell does not enter."""
+    for seed, level in enumerate(levels):
+        finals = {"impulsive": (episodes(np.full(20, level)), None, None)}
+        run = write_run(tmp_path, "g", "wagner", "impulsive", "full_wake", 2, "td3", seed,
+                        finals=finals)  # fmt: skip
+        _set(run, total_steps=50_000)
+        finals = {"impulsive": (episodes(np.full(20, 100.0)), None, None)}
+        run = write_run(tmp_path, "g", "wagner", "smooth", "full_wake", 2, "td3", seed,
+                        finals=finals)  # fmt: skip
+        _set(run, total_steps=50_000)
+    write_run(tmp_path, "b", "wagner", "mixed", "no_wake", 1, "lqg", 0,
+              finals={"impulsive": (episodes(np.full(20, 189.0)), None, None)})  # fmt: skip
+    row = {r.claim: r for r in claims_table(tmp_path)}[
+        "Wagner, impulsive episodes: RL trained on impulsive matches LQG (median; "
+        "one-sided rank test of the policies' medians)"
+    ]
+    if verdict.endswith("p = "):  # two below, three above: far from 5 %
+        assert row.verdict.startswith(verdict) and float(row.verdict[len(verdict) : -1]) > 0.2
+    else:
+        assert row.verdict == verdict
+    assert row.budget == "5·10^4 steps, 5 seeds × 20 episodes"
+    above = sum(level > 189.0 for level in levels)
+    assert f"vs 189.0 on the same 20 episodes ({above} of 5 seeds above)" in row.ours
