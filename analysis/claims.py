@@ -274,13 +274,22 @@ def claim_wagner_smooth(runs: Runs) -> list[Row]:
     )
 
 
+#: The fewest policies with which a one-sided Wilcoxon test can reach p < 0.05 (all below:
+#: p = 1/2^n, 0.031 for n = 5).
+MIN_RANK_TEST = 5
+
+
 def _matches(pooled: float, seeds: pd.Series, level: float) -> str:
     """Matches: the policies' medians are not below LQG's by a one-sided Wilcoxon
     signed-rank test at the 5 % level (above it, or level with it, holds)."""
     if pooled >= level:
         return "holds"
-    if len(seeds) < 2:
-        return "not measured: one policy (a rank test needs 2 or more)"
+    if len(seeds) < MIN_RANK_TEST:
+        return (
+            f"not measured: below LQG with {len(seeds)} "
+            f"{'policy' if len(seeds) == 1 else 'policies'}, too few for the rank test to "
+            f"reject (it needs {MIN_RANK_TEST})"
+        )
     p = float(stats.wilcoxon(seeds.to_numpy() - level, alternative="less").pvalue)
     if p < 0.05:
         return f"does not hold (below LQG: Wilcoxon p = {p:.2g})"
@@ -297,6 +306,101 @@ def claim_wagner_impulsive(runs: Runs) -> list[Row]:
         "matches LQG (figure; 10 seeds × 100 episodes, 10^6 steps)",
         _matches,
     )
+
+
+def _wagner_cells(runs: Runs) -> dict[tuple[str, str], pd.DataFrame]:
+    """(trained on, evaluated on) → the final episodes of the SB3 Wagner boxplot cell (full
+    wake, memory 2) at its largest training budget; only the cells with finished runs."""
+    out = {}
+    for trained in ("smooth", "impulsive", "mixed"):
+        done, _ = runs.select(
+            env="wagner", agent="td3", disturbance=trained, obs="full_wake", memory=2
+        )
+        for label in ("smooth", "impulsive"):
+            frame = runs.frame(done, label)
+            if not frame.empty:
+                out[trained, label] = frame[frame["total_steps"] == frame["total_steps"].max()]
+    return out
+
+
+def _budget(frames: dict[str, pd.DataFrame]) -> str:
+    """``5·10^4 steps, 10 + 10 seeds (trained on smooth + impulsive) × 100 episodes``."""
+    totals = sorted({int(t) for f in frames.values() for t in f["total_steps"]})
+    seeds = " + ".join(str(f["run"].nunique()) for f in frames.values())
+    per = sorted({len(f) // max(f["run"].nunique(), 1) for f in frames.values()})
+    return (
+        f"{'/'.join(_steps(t) for t in totals)} steps, {seeds} seeds (trained on "
+        f"{' + '.join(frames)}) × {'/'.join(map(str, per))} episodes"
+    )
+
+
+def _worst_no_control(runs: Runs, label: str, frame: pd.DataFrame) -> float | None:
+    none, _ = runs.select(env="wagner", agent="none")
+    nc = runs.frame(none, label)
+    nc = nc[nc["episode_seed"].isin(set(frame["episode_seed"]))]
+    return None if nc.empty else float(nc["return"].min())
+
+
+def claim_wagner_transfer(runs: Runs) -> list[Row]:
+    """Does not transfer automatically: on some type, the policies trained on the other type
+    are below those trained on it, or one of them goes unstable (an episode worse than no
+    control's worst on the same episodes)."""
+    claim = "Wagner: a policy does not automatically transfer to the other disturbance type"
+    paper = "one unstable policy (figure)"
+    cells = _wagner_cells(runs)
+    pairs = (("smooth", "impulsive"), ("impulsive", "smooth"))  # (trained on, evaluated on)
+    if not all((a, b) in cells and (b, b) in cells for a, b in pairs):
+        missing = sorted({f"trained on {c[0]}" for a, b in pairs for c in ((a, b), (b, b))
+                          if c not in cells})  # fmt: skip
+        return [Row(claim, paper, "—", "—", "not measured: no finished run " + ", ".join(missing))]
+    parts, fails = [], []
+    for trained, label in pairs:
+        cross, own = cells[trained, label], cells[label, label]
+        worst = _worst_no_control(runs, label, cross)
+        unstable = 0 if worst is None else int((cross.groupby("run")["return"].min() < worst).sum())
+        below = cross["return"].median() < own["return"].median()
+        parts.append(
+            f"{trained}-trained on {label} {cross['return'].median():.1f} vs "
+            f"{own['return'].median():.1f} ({label}-trained), "
+            f"{unstable} of {cross['run'].nunique()} unstable"
+        )
+        fails.append(below or unstable > 0)
+    verdict = "holds" if any(fails) else "does not hold (each transfers as well as trained)"
+    frames = {"smooth": cells[pairs[0]], "impulsive": cells[pairs[1]]}
+    return [Row(claim, paper, "; ".join(parts), _budget(frames), verdict)]
+
+
+def claim_wagner_mixed(runs: Runs) -> list[Row]:
+    """Mixed-trained: a lower median than the cell trained on each type, and a worst episode
+    above the cross-type cell's worst, on both types."""
+    claim = (
+        "Wagner: mixed-trained policies slightly lower on each type than those trained on it, "
+        "worst episode better than the cross-type ones"
+    )
+    paper = "text"
+    cells = _wagner_cells(runs)
+    need = [(m, t) for t in ("smooth", "impulsive") for m in ("mixed", t, _other(t))]
+    if not all(c in cells for c in need):
+        missing = sorted({f"trained on {c[0]}" for c in need if c not in cells})
+        return [Row(claim, paper, "—", "—", "not measured: no finished run " + ", ".join(missing))]
+    parts, failed = [], []
+    for label in ("smooth", "impulsive"):
+        mixed, own, cross = cells["mixed", label], cells[label, label], cells[_other(label), label]
+        m, o = mixed["return"].median(), own["return"].median()
+        wm, wc = mixed["return"].min(), cross["return"].min()
+        parts.append(f"{label}: {m:.1f} vs {o:.1f}, worst {wm:.1f} vs {wc:.1f}")
+        if m >= o:
+            failed.append(f"not lower on {label}")
+        if wm <= wc:
+            failed.append(f"worst not better on {label}")
+    verdict = "holds" if not failed else f"does not hold ({', '.join(failed)})"
+    ours = "mixed vs trained on the type, worst vs the cross-type: " + "; ".join(parts)
+    frames = {d: cells[d, "smooth"] for d in ("mixed", "smooth", "impulsive")}
+    return [Row(claim, paper, ours, _budget(frames), verdict)]
+
+
+def _other(label: str) -> str:
+    return {"smooth": "impulsive", "impulsive": "smooth"}[label]
 
 
 def claim_population(runs: Runs) -> list[Row]:
@@ -348,6 +452,8 @@ CLAIMS: tuple[Callable[[Runs], list[Row]], ...] = (
     claim_extreme,
     claim_wagner_smooth,
     claim_wagner_impulsive,
+    claim_wagner_transfer,
+    claim_wagner_mixed,
     claim_population,
 )
 

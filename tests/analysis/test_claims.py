@@ -219,3 +219,100 @@ def test_the_impulsive_claim_is_a_rank_test_against_lqg(tmp_path, levels, verdic
     assert row.budget == "5·10^4 steps, 5 seeds × 20 episodes"
     above = sum(level > 189.0 for level in levels)
     assert f"vs 189.0 on the same 20 episodes ({above} of 5 seeds above)" in row.ours
+
+
+def _cells(root: Path, levels: dict[tuple[str, str], list[float]], worst: float = -50.0) -> None:
+    """Wagner boxplot cells of constant returns (trained on, evaluated on) → per-seed levels,
+    with the no-control run whose worst episode on the same episodes is ``worst``."""
+    by_cell: dict[str, dict[str, list[float]]] = {}
+    for (trained, label), per_seed in levels.items():
+        by_cell.setdefault(trained, {})[label] = per_seed
+    for trained, labels in by_cell.items():
+        for seed in range(len(next(iter(labels.values())))):
+            finals = {
+                lab: (episodes(np.full(10, v[seed])), None, None) for lab, v in labels.items()
+            }
+            run = write_run(root, "g", "wagner", trained, "full_wake", 2, "td3", seed,
+                            finals=finals)  # fmt: skip
+            _set(run, total_steps=50_000)
+    nc = {
+        lab: (episodes(np.r_[np.full(9, 20.0), worst]), None, None)
+        for lab in ("smooth", "impulsive")
+    }
+    write_run(root, "b", "wagner", "mixed", "no_wake", 1, "none", 0, finals=nc)
+
+
+TRANSFER = "Wagner: a policy does not automatically transfer to the other disturbance type"
+MIXED = (
+    "Wagner: mixed-trained policies slightly lower on each type than those trained on it, "
+    "worst episode better than the cross-type ones"
+)
+
+
+def test_transfer_holds_when_a_cross_type_cell_is_lower_or_unstable(tmp_path):
+    own = {("smooth", "smooth"): [178.0] * 3, ("impulsive", "impulsive"): [180.0] * 3}
+    # both cross-type cells as good as the trained ones and stable: the claim fails
+    _cells(tmp_path / "a", {**own, ("smooth", "impulsive"): [181.0] * 3,
+                            ("impulsive", "smooth"): [179.0] * 3})  # fmt: skip
+    row = {r.claim: r for r in claims_table(tmp_path / "a")}[TRANSFER]
+    assert row.verdict == "does not hold (each transfers as well as trained)"
+    assert row.budget == "5·10^4 steps, 3 + 3 seeds (trained on smooth + impulsive) × 10 episodes"
+    # one smooth-trained policy worse on impulsive than no control's worst: unstable
+    _cells(tmp_path / "b", {**own, ("smooth", "impulsive"): [181.0, 181.0, -60.0],
+                            ("impulsive", "smooth"): [179.0] * 3})  # fmt: skip
+    row = {r.claim: r for r in claims_table(tmp_path / "b")}[TRANSFER]
+    assert row.verdict == "holds" and "1 of 3 unstable" in row.ours
+    # impulsive-trained lower on smooth than the smooth-trained
+    _cells(tmp_path / "c", {**own, ("smooth", "impulsive"): [181.0] * 3,
+                            ("impulsive", "smooth"): [160.0] * 3})  # fmt: skip
+    row = {r.claim: r for r in claims_table(tmp_path / "c")}[TRANSFER]
+    assert row.verdict == "holds"
+    assert (
+        "impulsive-trained on smooth 160.0 vs 178.0 (smooth-trained), 0 of 3 unstable" in row.ours
+    )
+
+
+@pytest.mark.parametrize(
+    ("mixed_impulsive", "verdict"),
+    [(178.0, "holds"), (185.0, "does not hold (not lower on impulsive)")],
+)
+def test_mixed_is_lower_on_each_type_with_a_better_worst_episode(
+    tmp_path, mixed_impulsive, verdict
+):
+    levels = {
+        ("smooth", "smooth"): [178.0] * 3, ("smooth", "impulsive"): [182.0, 182.0, -60.0],
+        ("impulsive", "smooth"): [160.0] * 3, ("impulsive", "impulsive"): [180.0] * 3,
+        ("mixed", "smooth"): [175.0] * 3, ("mixed", "impulsive"): [mixed_impulsive] * 3,
+    }  # fmt: skip
+    _cells(tmp_path, levels)
+    row = {r.claim: r for r in claims_table(tmp_path)}[MIXED]
+    assert row.verdict == verdict
+    assert (
+        f"impulsive: {mixed_impulsive:.1f} vs 180.0, worst {mixed_impulsive:.1f} vs -60.0"
+        in row.ours
+    )
+    assert "smooth: 175.0 vs 178.0, worst 175.0 vs 160.0" in row.ours
+
+
+def test_wagner_cell_claims_say_which_cell_is_missing(tmp_path):
+    _cells(tmp_path, {("smooth", "smooth"): [178.0] * 2, ("smooth", "impulsive"): [180.0] * 2})
+    rows = {r.claim: r for r in claims_table(tmp_path)}
+    assert rows[TRANSFER].verdict == "not measured: no finished run trained on impulsive"
+    assert rows[MIXED].verdict == (
+        "not measured: no finished run trained on impulsive, trained on mixed"
+    )
+
+
+def test_too_few_policies_below_lqg_are_not_a_match(tmp_path):
+    """Three policies all below LQG: the rank test cannot reject (p = 1/8), which is no
+    evidence of a match."""
+    _cells(tmp_path, {("impulsive", "impulsive"): [170.0, 171.0, 172.0]})
+    write_run(tmp_path, "b", "wagner", "mixed", "no_wake", 1, "lqg", 0,
+              finals={"impulsive": (episodes(np.full(10, 189.0)), None, None)})  # fmt: skip
+    row = {r.claim: r for r in claims_table(tmp_path)}[
+        "Wagner, impulsive episodes: RL trained on impulsive matches LQG (median; "
+        "one-sided rank test of the policies' medians)"
+    ]
+    assert row.verdict == (
+        "not measured: below LQG with 3 policies, too few for the rank test to reject (it needs 5)"
+    )
