@@ -1,0 +1,5 @@
+- agent=lqg_designed
+- experiment=wagner_baselines
+- name=popstudy_sb3
+- runs_dir=runs/popstudy
+- progress=log
