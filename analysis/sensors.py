@@ -154,8 +154,11 @@ def table(episodes: pd.DataFrame, refs: dict[str, pd.DataFrame]) -> pd.DataFrame
 
 
 def _with_seeds(label: str, episodes: pd.DataFrame) -> str:
-    """A tick label with the number of seeds (run folders) its box pools."""
+    """A tick label with the number of seeds (run folders) its box pools; LQG, which
+    trains nothing and acts deterministically, is one run with no seed to count."""
     n = episodes["run"].nunique()
+    if label == "LQG" and n == 1:
+        return "LQG · deterministic"
     return f"{label} · {n} seed{'' if n == 1 else 's'}"
 
 

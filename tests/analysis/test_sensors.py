@@ -108,7 +108,7 @@ def test_figure_and_table_files(tree, tmp_path):
         "90 % · 2 seeds",
         "50, 75 % · 3 seeds",
         "25, 50, 75 % · 3 seeds",
-        "LQG · 1 seed",
+        "LQG · deterministic",
         "full wake · 3 seeds",
     ]
     assert sensors._per_seed(ep) == f"{EPISODES} episodes per seed"
