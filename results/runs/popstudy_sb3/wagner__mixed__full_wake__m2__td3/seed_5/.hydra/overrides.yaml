@@ -1,0 +1,9 @@
+- experiment=wagner_boxplots
+- name=popstudy_sb3
+- scale=quick
+- disturbance=mixed
+- agent=td3
+- runs_dir=runs/popstudy
+- seed=5
+- progress=log
+- keep_replay_buffer=true
