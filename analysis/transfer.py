@@ -255,7 +255,7 @@ def draw(study: str | Path, out: Output) -> list[Path]:
     fig, ax = plt.subplots(figsize=(width, 1.2 + 0.32 * len(m)), layout="constrained")
     heatmap(m, ax, baselines, axis_labels(long, m))
     ax.set_title(
-        f"{study.name}: median return over seeds × episodes, the same episodes in every row",
+        f"{study.name}: median return over seeds × episodes,\nthe same episodes in every row",
         fontsize=8,
     )
     files = save(fig, out, f"{study.name}_heatmap")
