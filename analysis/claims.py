@@ -323,6 +323,14 @@ def _wagner_cells(runs: Runs) -> dict[tuple[str, str], pd.DataFrame]:
     return out
 
 
+def _lacking(cells: dict[tuple[str, str], pd.DataFrame], need: Sequence[tuple[str, str]]) -> str:
+    """The "not measured" verdict naming the training disturbances whose cells are missing,
+    or "" when every needed (trained on, evaluated on) cell is there."""
+    missing = sorted({f"trained on {trained}" for trained, label in need
+                      if (trained, label) not in cells})  # fmt: skip
+    return "not measured: no finished run " + ", ".join(missing) if missing else ""
+
+
 def _budget(frames: dict[str, pd.DataFrame]) -> str:
     """``5·10^4 steps, 10 + 10 seeds (trained on smooth + impulsive) × 100 episodes``."""
     totals = sorted({int(t) for f in frames.values() for t in f["total_steps"]})
@@ -349,10 +357,8 @@ def claim_wagner_transfer(runs: Runs) -> list[Row]:
     paper = "one unstable policy (figure)"
     cells = _wagner_cells(runs)
     pairs = (("smooth", "impulsive"), ("impulsive", "smooth"))  # (trained on, evaluated on)
-    if not all((a, b) in cells and (b, b) in cells for a, b in pairs):
-        missing = sorted({f"trained on {c[0]}" for a, b in pairs for c in ((a, b), (b, b))
-                          if c not in cells})  # fmt: skip
-        return [Row(claim, paper, "—", "—", "not measured: no finished run " + ", ".join(missing))]
+    if lacking := _lacking(cells, [c for a, b in pairs for c in ((a, b), (b, b))]):
+        return [Row(claim, paper, "—", "—", lacking)]
     parts, fails = [], []
     for trained, label in pairs:
         cross, own = cells[trained, label], cells[label, label]
@@ -380,9 +386,8 @@ def claim_wagner_mixed(runs: Runs) -> list[Row]:
     paper = "text"
     cells = _wagner_cells(runs)
     need = [(m, t) for t in ("smooth", "impulsive") for m in ("mixed", t, _other(t))]
-    if not all(c in cells for c in need):
-        missing = sorted({f"trained on {c[0]}" for c in need if c not in cells})
-        return [Row(claim, paper, "—", "—", "not measured: no finished run " + ", ".join(missing))]
+    if lacking := _lacking(cells, need):
+        return [Row(claim, paper, "—", "—", lacking)]
     parts, failed = [], []
     for label in ("smooth", "impulsive"):
         mixed, own, cross = cells["mixed", label], cells[label, label], cells[_other(label), label]
