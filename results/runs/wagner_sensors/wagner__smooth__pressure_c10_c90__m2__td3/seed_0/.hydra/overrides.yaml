@@ -1,0 +1,6 @@
+- experiment=wagner_sensors
+- obs=pressure_c10_c90
+- seed=0
+- runs_dir=runs/sensors
+- progress=log
+- keep_replay_buffer=true
