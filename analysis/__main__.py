@@ -1,6 +1,7 @@
 """``python -m analysis --runs DIR --out DIR [--name NAME] [--include-incomplete]``: every
 figure and table whose finished runs exist (unfinished ones are listed, and drawn marked on
-request); ``--name`` draws and reports only the runs launched with that ``name=``.
+request); ``--name`` draws and reports only the runs launched with that ``name=`` (or the
+transfer study of that name).
 
 Prints a short summary: one line per figure or table drawn, one line per figure lacking
 data with the command that would produce it (``-v``: each file written and every missing
@@ -80,7 +81,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         default=None,
         help="only the runs launched with this experiment name (name=…; comma-separated for "
         "several, e.g. gallery or wagner_boxplots): their figures and nothing else is drawn "
-        "or listed as lacking",
+        "or listed as lacking (a transfer study: its folder name, e.g. wagner_transfer)",
     )
     parser.add_argument(
         "-v", "--verbose", action="store_true", help="list every file and every missing cell"
@@ -90,13 +91,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     names = None
     if args.name is not None:
         names = [n.strip() for n in args.name.split(",") if n.strip()]
-        present = sorted({str(r.cell["name"]) for r in find_runs(args.runs) if r.cell.get("name")})
+        present = sorted(
+            {str(r.cell["name"]) for r in find_runs(args.runs) if r.cell.get("name")}
+            | {study.name for study in transfer.find_studies(args.runs)}  # sweep.evaluate transfer
+        )
         unknown = [n for n in names if n not in present]
         if unknown or not names:
             print(
-                f"analysis: --name {args.name!r}: no run folders of experiment name "
-                f"{', '.join(unknown) or '(empty)'} under {args.runs}; names there: "
-                f"{', '.join(present) or 'none'}",
+                f"analysis: --name {args.name!r}: no run folders or transfer studies "
+                f"of experiment name {', '.join(unknown) or '(empty)'} under {args.runs}; "
+                f"names there: {', '.join(present) or 'none'}",
                 file=sys.stderr,
             )
             return 2
@@ -122,7 +126,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"incomplete runs ({len(data.incomplete)}), {how}:")
         for run in data.incomplete:
             print(f"  {run.describe()}")
-    results = make_all(data, args.out, formats, names=names)
+    # only transfer studies named: no paper figure to draw or to list as lacking
+    only_studies = names is not None and not set(names) & set(data.names)
+    results = [] if only_studies else make_all(data, args.out, formats, names=names)
     studies = Output(args.out, formats)  # docs/studies.md: the transfer matrix, sensor layouts
     results += transfer.make_all(args.runs, studies, names) + sensors.make_all(data, studies, names)
 

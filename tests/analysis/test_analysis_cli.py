@@ -153,3 +153,51 @@ def test_name_draws_only_that_experiment(run_tree, tmp_path):
     )  # fmt: skip
     assert proc.returncode == 2
     assert "gallery" in proc.stderr and "names there:" in proc.stderr and "demo" in proc.stderr
+
+
+def _study(root: Path, name: str) -> Path:
+    """A transfer study as ``sweep.evaluate transfer`` writes it: two policies, two tables."""
+    import json
+
+    study = root / name
+    study.mkdir(parents=True)
+    episodes = {"smooth": 3, "impulsive": 3}
+    (study / "transfer.json").write_text(json.dumps({"env": "wagner", "episodes": episodes}))
+    for trained in episodes:
+        entry = study / "policies" / f"wagner__{trained}__pressure__m2__td3" / "seed_0"
+        entry.mkdir(parents=True)
+        cell = {"name": "x", "disturbance": trained, "obs": "pressure", "memory": 2,
+                "agent": "td3", "seed": 0}  # fmt: skip
+        (entry / "source.json").write_text(json.dumps({"kind": "policy", "cell": cell}))
+        for ev, n in episodes.items():
+            (entry / ev).mkdir()
+            (entry / ev / "meta.json").write_text(json.dumps({"episodes": n}))
+            level = 175.0 if ev == trained else 170.0
+            rows = [f"{ev},{2000000 + i},{level + i}" for i in range(n)]
+            (entry / ev / "episodes.csv").write_text(
+                "eval_disturbance,episode_seed,return\n" + "\n".join(rows) + "\n"
+            )
+    return study
+
+
+def test_name_selects_a_transfer_study(run_tree, tmp_path):
+    """``--name`` accepts a transfer study's name (its folder, beside the run folders): only
+    that study is drawn, and no paper figure is listed as lacking; an unknown name lists the
+    studies among the names there."""
+    runs = tmp_path / "runs"
+    none = fx.run_dir(run_tree, "wagner_baselines", "wagner", "none", "no_wake", 1, "none", 0)
+    shutil.copytree(none, runs / none.relative_to(run_tree))
+    _study(runs / "transfer", "my_transfer")
+    out = tmp_path / "out"
+    log = analyse(runs, out, "--name", "my_transfer", "--formats", "png").stdout
+    written = {p.name for p in out.iterdir()}
+    assert {"my_transfer_heatmap.png", "my_transfer_table.md"} <= written, written
+    assert not any(n.startswith(("wagner_baselines", "summary")) for n in written), written
+    assert "lacking data" not in log, log
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "analysis", "--runs", str(runs), "--name", "nope"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert "my_transfer" in proc.stderr and "wagner_baselines" in proc.stderr, proc.stderr
