@@ -1,0 +1,5 @@
+- agent=none
+- experiment=wagner_baselines
+- name=gallery_curves
+- runs_dir=runs/gallery_curves
+- progress=log
