@@ -172,7 +172,7 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                 plots.step_axis(ax)
         where = "checkpoint" if len(select(data.evaluations, "baselines")) else "final"
         texts = [
-            f"{key} ({_span_text(ns)} seeds)"
+            f"{key} ({_span_text(ns)} {'seed' if max(ns) == 1 else 'seeds'})"
             if kind == "seeds"
             else f"{key} (mean of {_span_text(ns)} {where} ep.)"
             for key, (_, ns, kind) in handles.items()

@@ -139,6 +139,15 @@ def test_counts_follow_the_data(run_data, tmp_path):
     assert "RL trained on\nimpulsive\n10 seeds × 100 ep." in text
 
 
+def test_one_seed_is_one_seed(run_data, tmp_path):
+    """A viscous cell with a single seed says "1 seed", as the Wagner legends do."""
+    ev = run_data.evaluations
+    one = ev[(ev["seed"] == ev["seed"].min()) | (ev["agent"] != "td3")]
+    fewer = dataclasses.replace(run_data, evaluations=one)
+    text = _texts(_draw(fewer, ["viscous_training_curves"], tmp_path)["viscous_training_curves"])
+    assert "RL pressure (1 seed)" in text and "1 seeds" not in text
+
+
 def test_boxplots_say_their_whiskers_are_min_and_max(drawn):
     for name in ("wagner_boxplots", "viscous_boxplots"):
         assert "whiskers: min–max" in _texts(drawn[name]), name
