@@ -394,7 +394,7 @@ def rl_choice(data: RunData, picks: Sequence[tuple[str, str, int]]) -> str:
     )
     return (
         f"RL: trained on {disturbance_label(str(row['disturbance']))}, "
-        f"memory {int(row['memory'])},\nbest of {n_text} seeds: {seeds}"
+        f"memory {int(row['memory'])},\nbest of {n_text} {'seed' if n[-1] == 1 else 'seeds'}: {seeds}"
     )
 
 

@@ -140,12 +140,18 @@ def test_counts_follow_the_data(run_data, tmp_path):
 
 
 def test_one_seed_is_one_seed(run_data, tmp_path):
-    """A viscous cell with a single seed says "1 seed", as the Wagner legends do."""
-    ev = run_data.evaluations
-    one = ev[(ev["seed"] == ev["seed"].min()) | (ev["agent"] != "td3")]
-    fewer = dataclasses.replace(run_data, evaluations=one)
-    text = _texts(_draw(fewer, ["viscous_training_curves"], tmp_path)["viscous_training_curves"])
+    """Viscous cells with a single seed say "1 seed", as the Wagner legends do."""
+    ev, ep = run_data.evaluations, run_data.episodes
+    fewer = dataclasses.replace(
+        run_data,
+        evaluations=ev[(ev["seed"] == ev["seed"].min()) | (ev["agent"] != "td3")],
+        episodes=ep[(ep["seed"] == ep["seed"].min()) | (ep["agent"] != "td3")],
+    )
+    drawn = _draw(fewer, ["viscous_training_curves", "viscous_episodes"], tmp_path)
+    text = _texts(drawn["viscous_training_curves"])
     assert "RL pressure (1 seed)" in text and "1 seeds" not in text
+    text = _texts(drawn["viscous_episodes"])
+    assert "best of 1 seed:" in text and "1 seeds" not in text
 
 
 def test_boxplots_say_their_whiskers_are_min_and_max(drawn):
