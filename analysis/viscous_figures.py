@@ -392,9 +392,10 @@ def rl_choice(data: RunData, picks: Sequence[tuple[str, str, int]]) -> str:
     seeds = ", ".join(
         f"{obs_label(o)} seed {int(ep.loc[ep['run'] == r, 'seed'].iloc[0])}" for o, r, _ in picks
     )
+    word = "seed" if n[-1] == 1 else "seeds"
     return (
         f"RL: trained on {disturbance_label(str(row['disturbance']))}, "
-        f"memory {int(row['memory'])},\nbest of {n_text} {'seed' if n[-1] == 1 else 'seeds'}: {seeds}"
+        f"memory {int(row['memory'])},\nbest of {n_text} {word}: {seeds}"
     )
 
 
