@@ -54,9 +54,12 @@ def layout_label(sensors: Sequence[float]) -> str:
 
 def layout_episodes(data: RunData, name: str = NAME) -> pd.DataFrame:
     """The final-evaluation episodes of the pressure-layout agents of experiment ``name``,
-    with ``sensors`` (tuple), ``n_sensors`` and ``layout`` (label) columns."""
+    with ``sensors`` (tuple), ``n_sensors`` and ``layout`` (label) columns. Only Wagner
+    runs: a viscous pressure agent's sensors are the environment's fixed set, not a layout
+    of a placement study."""
     ep = data.episodes
-    ep = ep[(ep["name"] == name) & (ep["agent"] == "td3")] if not ep.empty else ep
+    if not ep.empty:
+        ep = ep[(ep["name"] == name) & (ep["agent"] == "td3") & (ep["env"] == "wagner")]
     if ep.empty:
         return ep.assign(sensors=[], n_sensors=[], layout=[])
     runs = ep[["run", "obs"]].drop_duplicates()
@@ -102,7 +105,8 @@ def references(data: RunData, name: str = NAME) -> dict[str, pd.DataFrame]:
         same_cell = ep[cell & (ep["name"] != name) & (ep["disturbance"] == "smooth")
                        & (ep["memory"] == 2) & ep["total_steps"].isin(budgets)]  # fmt: skip
         engines = {engine_of(r) for r in layouts["run"].unique()} if not layouts.empty else set()
-        same_cell = same_cell[same_cell["run"].map(lambda r: engine_of(r) in engines)]
+        same_engine = same_cell["run"].map(lambda r: engine_of(r) in engines).astype(bool)
+        same_cell = same_cell[same_engine]
         found = [
             (g["run"].nunique(), other, g)
             for other, g in same_cell.groupby("name")

@@ -159,3 +159,32 @@ def test_full_wake_reference_from_another_experiment_on_the_same_episodes(tmp_pa
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+def test_a_viscous_sweep_is_no_sensor_study(tmp_path, capsys):
+    """``--name`` of a viscous sweep whose pressure agent carries its fixed sensors draws the
+    viscous figures and no sensor-layout figure, and reports no failure."""
+    pulses = {d: (episodes(80.0, 0, d), None, None) for d in ("one_pulse", "two_pulses")}
+    d = write_run(tmp_path / "runs", "gallery", "viscous", "two_pulses", "pressure", 4, "td3",
+                  0, finals=pulses)  # fmt: skip
+    doc = yaml.safe_load((d / "config.yaml").read_text())
+    doc["obs"] = {"name": "pressure", "sensors": [-0.4, -0.2, 0.0, 0.2, 0.4]}
+    (d / "config.yaml").write_text(yaml.safe_dump(doc))
+    data = load_all(tmp_path / "runs", names={"gallery"})
+    assert sensors.layout_episodes(data, "gallery").empty
+    assert sensors.make_all(data, Output(tmp_path / "out", ("png",)), ["gallery"]) == []
+    args = ["--runs", str(tmp_path / "runs"), "--name", "gallery", "--out", str(tmp_path / "f")]
+    analysis_main([*args, "--formats", "png"])
+    assert "sensors" not in capsys.readouterr().out
+
+
+def test_layouts_alone_draw_with_the_lqg_reference_only(tmp_path):
+    """Layouts with no full-wake agent anywhere: drawn, the LQG the only reference."""
+    for s in SEEDS:
+        write_run(tmp_path / "runs", "wagner_sensors", "wagner", "smooth", "pressure_c50", 2,
+                  "td3", s, finals=finals(120.0, s))  # fmt: skip
+    write_run(tmp_path / "runs", "wagner_sensors", "wagner", "smooth", "no_wake", 1, "lqg", 0,
+              finals=finals(175.0, 0))  # fmt: skip
+    data = load_all(tmp_path / "runs")
+    assert list(sensors.references(data)) == ["LQG"]
+    assert sensors.draw(data, Output(tmp_path / "out", ("png",)))
