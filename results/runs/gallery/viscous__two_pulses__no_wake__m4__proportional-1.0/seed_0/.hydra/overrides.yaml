@@ -1,0 +1,7 @@
+- agent=p100
+- experiment=viscous_baselines
+- name=gallery
+- runs_dir=runs/gallery
+- env.kwargs.backend=torch
+- env.kwargs.dtype=float32
+- progress=log
