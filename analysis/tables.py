@@ -224,12 +224,18 @@ def viscous_table(episodes: pd.DataFrame) -> pd.DataFrame:
 
 
 def viscous_table_text(table: pd.DataFrame) -> tuple[pd.DataFrame, list[str]]:
-    """Formatted viscous Table: (strings frame, LaTeX headers); std shown for RL rows and
-    whenever more than one policy entered a row."""
-    text = pd.DataFrame({"episode": table["episode"], "controller": table["controller"]})
+    """Formatted viscous Table: (strings frame, LaTeX headers); an RL row's controller
+    names its number of policies ('RL with pressure (3 seeds)'); the std is shown wherever
+    more than one policy entered a row (one policy has none to show)."""
+    rl = table["row"].str.startswith("td3") & (table["n_policies"] > 0)
+    controller = [
+        f"{c} ({n} {'seed' if n == 1 else 'seeds'})" if is_rl else c
+        for c, n, is_rl in zip(table["controller"], table["n_policies"], rl, strict=True)
+    ]
+    text = pd.DataFrame({"episode": table["episode"], "controller": controller})
     latex = ["episode", "controller"]
     for metric, (md, tex, _, digits) in TABLE_METRICS.items():
-        show_std = (table["n_policies"] > 1) | table["row"].str.startswith("td3")
+        show_std = table["n_policies"] > 1
         ours = [
             format_pm(m, s if show else None, digits)
             for m, s, show in zip(table[metric], table[f"{metric}_std"], show_std, strict=True)

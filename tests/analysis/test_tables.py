@@ -72,6 +72,12 @@ def test_viscous_table_equals_hand_computation(run_data):
     assert "return (paper)" in text.columns
     assert text.loc[5, "return (paper)"] == "79.4 ± 3.4"
     assert text.loc[0, "return"] == "58.8"  # a single deterministic policy: no ±
+    assert text.loc[5, "controller"] == "RL without pressure (10 seeds)"
+    assert text.loc[5, "return"].count("±") == 1
+    one = tables.viscous_table(ep[(ep["agent"] != "td3") | (ep["seed"] == 0)])
+    text1, _ = tables.viscous_table_text(one)
+    assert text1.loc[5, "controller"] == "RL without pressure (1 seed)"
+    assert "±" not in text1.loc[5, "return"]  # one policy: no spread to show, not '± 0.0'
     assert r"$\pm$" in tables.to_latex(text, latex)
     assert "| representative | no control | 58.8 | 58.8 |" in tables.to_markdown(text)
 
