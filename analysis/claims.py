@@ -124,6 +124,14 @@ def _ms(x: pd.Series) -> str:
     return f"{x.mean():.1f} ± {x.std(ddof=1):.1f}" if len(x) > 1 else f"{x.iloc[0]:.1f}"
 
 
+def _indicative(verdict: str, *counts: int) -> str:
+    """The verdict, marked indicative where a compared cell holds a single policy (no spread
+    to weigh the difference against)."""
+    return (
+        f"{verdict} (1 seed in a cell: no spread, indicative only)" if min(counts) < 2 else verdict
+    )
+
+
 def _viscous_pending(runs: Runs) -> str:
     _, open_p = runs.select(env="viscous", agent="td3", disturbance="two_pulses", obs="pressure")
     _, open_n = runs.select(env="viscous", agent="td3", disturbance="two_pulses", obs="no_wake")
@@ -140,7 +148,7 @@ def claim_pressure(runs: Runs) -> list[Row]:
     rows = []
     for total in sorted(set(p) & set(n)):
         a, b = p[total], n[total]
-        verdict = "holds" if a.mean() >= b.mean() else "does not hold"
+        verdict = _indicative("holds" if a.mean() >= b.mean() else "does not hold", len(a), len(b))
         rows.append(
             Row(
                 claim,
@@ -176,6 +184,7 @@ def _claim_rl_vs_p(runs: Runs, label: str, claim: str, paper: str) -> list[Row]:
             verdict = "holds for " + ", ".join(
                 name for name, w in zip(("pressure", "no pressure"), wins, strict=False) if w
             )
+        verdict = _indicative(verdict, *(int(k) for k in seeds))
         rows.append(
             Row(claim, paper, ours, f"{_steps(total)} steps, {' + '.join(seeds)} seeds", verdict)
         )

@@ -81,6 +81,21 @@ def test_verdicts_turn_when_the_order_does(tmp_path):
     assert rep.verdict == "holds for no pressure"
 
 
+def test_one_seed_verdicts_say_they_are_indicative(tmp_path):
+    _viscous_rl(tmp_path, "pressure", {"representative": [71.0], "extreme": [-54.0]}, 20_000)
+    _viscous_rl(
+        tmp_path, "no_wake", {"representative": [78.0, 79.0], "extreme": [-34, -36]}, 20_000
+    )
+    _p(tmp_path, 0.5, 76.0, -82.0)
+    rows = _rows(tmp_path)
+    for claim in rows:
+        if claim.startswith("viscous"):
+            (row,) = rows[claim]
+            assert row.verdict.endswith("(1 seed in a cell: no spread, indicative only)"), claim
+    pressure = rows["viscous, representative episode: RL with pressure ≥ RL without"][0]
+    assert pressure.verdict.startswith("does not hold") and pressure.budget.endswith("1 + 2 seeds")
+
+
 def test_unfinished_runs_are_counted_not_used(tmp_path):
     _viscous_rl(tmp_path, "pressure", {"representative": [90.0]}, 100_000)
     run = tmp_path / "h" / "viscous__two_pulses__pressure__m4__td3" / "seed_0"
