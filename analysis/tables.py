@@ -301,11 +301,13 @@ SUMMARY_HEADING = (
 
 
 def summary_text(summary: pd.DataFrame) -> pd.DataFrame:
-    """Formatted summary: return 'mean ± std' and 'IQM [low, high]'."""
+    """Formatted summary: return 'mean ± std' (the mean alone for one seed, which has no
+    spread) and 'IQM [low, high]'."""
     extra = ["incomplete"] if "incomplete" in summary else []
     text = summary[[*SUMMARY_KEYS, "steps", "n_seeds", *extra]].astype(str).copy()
     text["return (mean ± std)"] = [
-        format_pm(m, s, 1) for m, s in zip(summary["mean"], summary["std"], strict=True)
+        format_pm(m, s if n > 1 else None, 1)
+        for m, s, n in zip(summary["mean"], summary["std"], summary["n_seeds"], strict=True)
     ]
     text["IQM [95 % CI]"] = [
         f"{q:.1f} [{lo:.1f}, {hi:.1f}]" if not math.isnan(lo) else f"{q:.1f}"

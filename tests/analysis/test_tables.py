@@ -118,6 +118,10 @@ def test_summary_table(run_data):
     assert full["iqm_low"] <= full["iqm"] <= full["iqm_high"]
     text = tables.summary_text(summary)
     assert {"return (mean ± std)", "IQM [95 % CI]"} <= set(text.columns)
+    many, one = summary["n_seeds"] > 1, summary["n_seeds"] == 1
+    assert many.any() and one.any()  # the fixture has both
+    assert text.loc[many, "return (mean ± std)"].str.contains("±").all()
+    assert not text.loc[one, "return (mean ± std)"].str.contains("±").any()  # no '± 0.0'
 
 
 def test_write_table(tmp_path):
