@@ -1,0 +1,10 @@
+- experiment=wagner_curves
+- name=gallery_curves
+- scale=quick
+- disturbance=smooth
+- obs=pressure
+- memory=1
+- seed=1
+- runs_dir=runs/gallery_curves
+- progress=log
+- keep_replay_buffer=true
