@@ -121,7 +121,9 @@ def _n(n: int, word: str) -> str:
 
 
 def _ms(x: pd.Series) -> str:
-    return f"{x.mean():.1f} ± {x.std(ddof=1):.1f}" if len(x) > 1 else f"{x.iloc[0]:.1f}"
+    """'mean ± std' over policies, std with ddof = 0 as the viscous Table's
+    (:mod:`analysis.metrics`), so the box and the Table print the same ±."""
+    return f"{x.mean():.1f} ± {x.std(ddof=0):.1f}" if len(x) > 1 else f"{x.iloc[0]:.1f}"
 
 
 def _indicative(verdict: str, *counts: int) -> str:

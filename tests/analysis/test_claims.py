@@ -62,7 +62,7 @@ def test_viscous_claims_follow_the_numbers(tmp_path):
     rows = _rows(tmp_path)
     pressure = rows["viscous, representative episode: RL with pressure ≥ RL without"]
     assert [r.verdict for r in pressure] == ["holds"]
-    assert pressure[0].ours == "82.0 ± 2.0 vs 79.0 ± 1.0"
+    assert pressure[0].ours == "82.0 ± 1.6 vs 79.0 ± 0.8"  # ddof = 0, as the viscous Table
     assert pressure[0].budget == "10^5 steps, 3 + 3 seeds"
     rep = rows["viscous, representative episode: RL > best P-control"][0]
     assert "best P 76.0 (K_p = 0.5)" in rep.ours and rep.verdict == "holds"
