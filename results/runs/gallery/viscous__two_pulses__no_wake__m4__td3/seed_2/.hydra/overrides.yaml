@@ -1,0 +1,11 @@
+- experiment=viscous_curves
+- name=gallery
+- scale=quick
+- runs_dir=runs/gallery
+- env.kwargs.backend=torch
+- env.kwargs.dtype=float32
+- disturbance=two_pulses
+- obs=no_wake
+- seed=2
+- progress=log
+- keep_replay_buffer=true
