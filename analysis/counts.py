@@ -19,14 +19,20 @@ import yaml
 from .style import disturbance_label
 
 
-def _span(values: Sequence[int]) -> str:
+def span(values: Sequence[int]) -> str:
     """'100' or '10–12' for the distinct counts ``values``."""
     lo, hi = min(values), max(values)
     return f"{lo}" if lo == hi else f"{lo}–{hi}"
 
 
-def _plural(n: int, word: str) -> str:
+def plural(n: int, word: str) -> str:
+    """'1 seed', '3 seeds'."""
     return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def seeds_text(ns: Sequence[int]) -> str:
+    """'1 seed', '3 seeds' or '2–3 seeds' for the seed counts ``ns``."""
+    return f"{span(ns)} {'seed' if max(ns) == 1 else 'seeds'}"
 
 
 def n_seeds(rows: pd.DataFrame) -> int:
@@ -47,7 +53,7 @@ def final_counts(rows: pd.DataFrame, *, seeds: bool = True, join: str = " × ") 
     per = episodes_per_seed(rows)
     if not seeds and n_seeds(rows) == 1:
         return f"{per[0]} ep."
-    return f"{_plural(n_seeds(rows), 'seed')}{join}{_span(per)} ep."
+    return f"{plural(n_seeds(rows), 'seed')}{join}{span(per)} ep."
 
 
 def final_counts_by_label(
@@ -78,7 +84,7 @@ def checkpoint_counts(evaluations: pd.DataFrame) -> str:
     keys = ["run", "step", "eval_disturbance"]
     per = sorted({int(n) for n in evaluations.groupby(keys).size()})
     return (
-        f"{_plural(n_seeds(evaluations), 'seed')} × {_span(per)} evaluation episodes per checkpoint"
+        f"{plural(n_seeds(evaluations), 'seed')} × {span(per)} evaluation episodes per checkpoint"
     )
 
 
@@ -87,7 +93,7 @@ def checkpoint_episodes(evaluations: pd.DataFrame) -> str:
     if evaluations.empty:
         return "no evaluation episodes"
     per = sorted({int(n) for n in evaluations.groupby(["run", "step", "eval_disturbance"]).size()})
-    return f"each seed: {_span(per)} evaluation episodes per checkpoint"
+    return f"each seed: {span(per)} evaluation episodes per checkpoint"
 
 
 def seeds_per_group(evaluations: pd.DataFrame, by: Sequence[str]) -> dict[tuple, int]:

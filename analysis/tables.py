@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from .counts import plural
 from .metrics import iqm_ci, last_checkpoint, mean_std_over_seeds
 
 # metric column → (Markdown header, LaTeX header, scale, digits)
@@ -229,7 +230,7 @@ def viscous_table_text(table: pd.DataFrame) -> tuple[pd.DataFrame, list[str]]:
     more than one policy entered a row (one policy has none to show)."""
     rl = table["row"].str.startswith("td3") & (table["n_policies"] > 0)
     controller = [
-        f"{c} ({n} {'seed' if n == 1 else 'seeds'})" if is_rl else c
+        f"{c} ({plural(n, 'seed')})" if is_rl else c
         for c, n, is_rl in zip(table["controller"], table["n_policies"], rl, strict=True)
     ]
     text = pd.DataFrame({"episode": table["episode"], "controller": controller})

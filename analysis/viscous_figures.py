@@ -84,10 +84,6 @@ REFERENCE_STYLES: dict[str, dict[str, Any]] = {
 }
 
 
-def _span_text(ns: Sequence[int]) -> str:
-    return f"{min(ns)}" if min(ns) == max(ns) else f"{min(ns)}–{max(ns)}"
-
-
 def _curve_panel(ax, rows: pd.DataFrame, window: int, present: list, handles: dict) -> None:
     """The RL curves of one panel (one training and one evaluation disturbance), colour and
     marker per obs; each obs's legend entry collects its numbers of seeds."""
@@ -172,9 +168,9 @@ def draw_training_curves(data: RunData, select: Selector, out: Output, stem: str
                 plots.step_axis(ax)
         where = "checkpoint" if len(select(data.evaluations, "baselines")) else "final"
         texts = [
-            f"{key} ({_span_text(ns)} {'seed' if max(ns) == 1 else 'seeds'})"
+            f"{key} ({counts.seeds_text(ns)})"
             if kind == "seeds"
-            else f"{key} (mean of {_span_text(ns)} {where} ep.)"
+            else f"{key} (mean of {counts.span(ns)} {where} ep.)"
             for key, (_, ns, kind) in handles.items()
         ]
         caption = plots.curve_caption(window)
@@ -388,14 +384,12 @@ def rl_choice(data: RunData, picks: Sequence[tuple[str, str, int]]) -> str:
     ep = data.episodes
     row = ep[ep["run"] == picks[0][1]].iloc[0]
     n = sorted({k for _, _, k in picks})
-    n_text = f"{n[0]}" if len(n) == 1 else f"{n[0]}–{n[-1]}"
     seeds = ", ".join(
         f"{obs_label(o)} seed {int(ep.loc[ep['run'] == r, 'seed'].iloc[0])}" for o, r, _ in picks
     )
-    word = "seed" if n[-1] == 1 else "seeds"
     return (
         f"RL: trained on {disturbance_label(str(row['disturbance']))}, "
-        f"memory {int(row['memory'])},\nbest of {n_text} {word}: {seeds}"
+        f"memory {int(row['memory'])},\nbest of {counts.seeds_text(n)}: {seeds}"
     )
 
 
