@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 from analysis.core import load
+from sweep.ledger import rundir
 from tests.analysis import fixture_runs as fx
 
 DOC = Path(__file__).resolve().parents[3] / "docs" / "run-folder.md"
@@ -50,14 +51,16 @@ def _doc_table(section: str) -> list[str]:
 
 
 def test_columns_match_the_run_folder_doc():
-    if not DOC.exists():
-        pytest.skip("docs/run-folder.md not in this checkout")
+    """The reader (``analysis``) and the writer (``sweep``'s run session) each keep the
+    file format's columns (``analysis`` never imports ``sweep``): both equal the doc's."""
     assert _doc_table("### `evaluations.csv` columns") == DOCUMENTED_EVALUATION_COLUMNS
     cell_text = DOC.read_text().split("### `cell` keys", 1)[1].split("###", 1)[0]
     found = re.findall(r"`([a-z_0-9]+)`", cell_text)
     assert [k for k in found if k in DOCUMENTED_CELL_KEYS] == DOCUMENTED_CELL_KEYS
     assert list(load.CELL_KEYS) == DOCUMENTED_CELL_KEYS
     assert list(load.EVALUATION_COLUMNS) == DOCUMENTED_EVALUATION_COLUMNS
+    assert list(rundir.EVAL_COLUMNS) == DOCUMENTED_EVALUATION_COLUMNS
+    assert list(load.EPISODE_COLUMNS) == list(rundir.EPISODE_COLUMNS)
 
 
 def test_evaluations_frame(run_data):
