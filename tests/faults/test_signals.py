@@ -37,3 +37,53 @@ def test_pre_timeout_signal_checkpoints_then_requeues(tmp_path, short_ref):
 def test_sigint_interrupts_and_resumes(tmp_path, short_ref):
     d, _ = harness.kill_case(harness.SHORT, tmp_path, "step:250:INT")
     harness.assert_same(harness.ledger(d), short_ref)
+
+
+#: A run's cleanup after SLURM's pre-timeout signal, with submitit's handler stood in for:
+#: it requeues (here: a SIGTERM to this process 50 ms later, as SLURM sends one to the job
+#: step at the requeue) and exits; the cleanup (writing the last rows and ``status.json``)
+#: takes longer than that.
+AFTER_REQUEUE = r"""
+import os, signal, sys, threading, time
+from sweep.ledger.signals import stop_on_signals
+
+def submitit_requeue(signum, frame):
+    threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGTERM)).start()
+    sys.exit(-1)
+
+signal.signal(signal.SIGUSR2, submitit_requeue)
+with stop_on_signals():
+    try:
+        os.kill(os.getpid(), signal.SIGUSR2)
+        time.sleep(10)
+    except SystemExit:
+        time.sleep(0.5)
+        print("cleanup done", flush=True)
+        raise
+"""
+
+#: A Ctrl-C, then the scheduler's SIGTERM 50 ms later, during the cleanup.
+AFTER_CTRL_C = r"""
+import os, signal, threading, time
+from sweep.ledger.signals import Interrupted, stop_on_signals
+
+with stop_on_signals():
+    try:
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(10)
+    except Interrupted:
+        threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGTERM)).start()
+        time.sleep(0.5)
+        print("cleanup done", flush=True)
+"""
+
+
+@pytest.mark.parametrize(("script", "rc"), [(AFTER_REQUEUE, 255), (AFTER_CTRL_C, 0)])
+def test_a_second_signal_does_not_cut_the_cleanup(script, rc):
+    """The SIGTERM that follows a requeue (or a Ctrl-C) lands while the run writes its last
+    rows and ``status.json``: it is ignored, and the cleanup ends."""
+    r = subprocess.run(
+        [sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, timeout=60
+    )
+    assert "cleanup done" in r.stdout, r.stderr[-2000:]
+    assert r.returncode == rc, r.stderr[-2000:]

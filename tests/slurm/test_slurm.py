@@ -35,6 +35,17 @@ def resumed_from(log: str) -> list[int]:
     return [int(s) for s in re.findall(r"resume \S+ from step (\d+)", log)]
 
 
+def signalled_at(logs: str) -> set[str]:
+    """When submitit caught the pre-timeout signal: one time per signal (its logger prints
+    each line twice, to the task's stdout and through the job's logging to stderr)."""
+    stamp = r"\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3}"
+    return {
+        re.search(stamp, line).group(0)  # type: ignore[union-attr]
+        for line in logs.splitlines()
+        if "Caught signal SIGUSR2" in line and re.search(stamp, line)
+    }
+
+
 def status(d) -> dict:
     return json.loads((d / "status.json").read_text())
 
@@ -118,7 +129,7 @@ def test_time_limit_signals_checkpoints_requeues_and_resumes_exactly(tmp_path, l
     assert "Caught signal SIGUSR2" in logs and "this job is timed-out" in logs, logs[-3000:]
     assert re.search(r"Requeued job \S+ \(\d+ remaining timeouts\)", logs), logs[-3000:]
     assert released, "the job was never requeued"
-    assert logs.count("Caught signal SIGUSR2") == 1, logs[-3000:]
+    assert len(signalled_at(logs)) == 1, logs[-3000:]
     starts = resumed_from(logs)
     assert len(starts) == 1 and 0 < starts[0] < steps, (starts, logs[-3000:])
     assert status(d)["launches"] == 2

@@ -105,6 +105,7 @@ class Requeueable:
         self.fn = fn
 
     def __call__(self, *args):
+        _log_like_a_job()  # in a SLURM task too: its log shows the runs' resume and progress
         return self.fn(*args)
 
     def checkpoint(self, *args):

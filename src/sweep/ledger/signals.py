@@ -43,12 +43,25 @@ class Requeue:
         self.deferring = False  # true while a TD3 run can take a checkpoint first
 
     def fire(self) -> None:
+        """Pass the signal on to submitit's handler, which requeues the job and exits.
+
+        The requeue ends the job's step: SLURM sends it SIGTERM at once, while the run is
+        still writing its last rows and ``status.json``. As submitit's own handler does,
+        that SIGTERM is ignored from here on, so it cannot cut the cleanup."""
         signum, frame, handler = self.pending  # type: ignore[misc]
         self.pending = None
+        _ignore(signal.SIGTERM)
         handler(signum, frame)
 
 
 requeue = Requeue()
+
+
+def _ignore(*signums: int) -> None:
+    """Ignore these signals from now on (main thread only: elsewhere nothing changes)."""
+    if threading.current_thread() is threading.main_thread():
+        for s in signums:
+            signal.signal(s, signal.SIG_IGN)
 
 
 @contextmanager
@@ -59,7 +72,8 @@ def stop_on_signals() -> Iterator[Requeue]:
         return
 
     def stop(signum: int, frame: Any) -> None:
-        signal.signal(signum, signal.SIG_IGN)  # a second Ctrl-C must not cut the cleanup
+        # a second Ctrl-C, or the scheduler's SIGTERM after a Ctrl-C, must not cut the cleanup
+        _ignore(signal.SIGTERM, signal.SIGINT)
         raise Interrupted(signum)
 
     usr = preempt_signal()
