@@ -121,7 +121,10 @@ def export(model_zip: str | Path, algorithm: str = "TD3") -> dict[str, bytes]:
     model = getattr(stable_baselines3, algorithm).load(model_zip, device="cpu")
     actor = model.policy.actor
     state = {k: v.detach().cpu().contiguous() for k, v in actor.state_dict().items()}
-    weights = save(state, metadata={"format": FORMAT, "sb3_class": _dotted(type(actor))})
+    # one metadata key: safetensors writes its metadata map in an order that differs from
+    # process to process, so two keys would make the same policy's bytes differ by run
+    # (the class is in policy.json)
+    weights = save(state, metadata={"format": FORMAT})
     spec = actor_spec(actor, algorithm)
     spec["weights"] = {"file": WEIGHTS, "sha256": hashlib.sha256(weights).hexdigest()}
     spec["weights"]["bytes"] = len(weights)

@@ -137,3 +137,24 @@ def test_rules_of_the_house_hold_for_the_published_tree():
     assert size < MAX_TOTAL_BYTES
     assert not list((ROOT / "results").rglob("*.zip"))
     assert not list((ROOT / "results").rglob("*.pkl"))
+
+
+def test_the_same_model_exports_the_same_bytes_in_every_process(published):
+    """Publishing a run again rewrites nothing: the weights file's bytes (and so the sha256
+    in policy.json and the card) do not depend on the process that writes them."""
+    import subprocess
+    import sys
+
+    src, _ = published
+    code = (
+        "import hashlib, sys; from sweep.policies import export; "
+        "print(hashlib.sha256(export(sys.argv[1])['policy.safetensors']).hexdigest())"
+    )
+    digests = {
+        subprocess.run(
+            [sys.executable, "-c", code, str(src / "model.zip")],
+            capture_output=True, text=True, check=True, timeout=300,
+        ).stdout.strip()
+        for _ in range(6)
+    }  # fmt: skip
+    assert len(digests) == 1, digests
