@@ -40,7 +40,7 @@ test-full: $(STAMP) ## every test, slow validation runs included (the SLURM tier
 
 test-slurm: $(STAMP) ## the SLURM tier: a one-node test cluster up (as root; apt-get installs slurm-wlm, munge, slurmdbd, mariadb if missing), its tests, the cluster down (docs/cluster.md)
 	@tests/slurm/cluster.sh up
-	@$(BIN)/pytest -q -m slurm tests/slurm; rc=$$?; tests/slurm/cluster.sh down; exit $$rc
+	@$(BIN)/pytest -q -m slurm --durations=0 tests/slurm; rc=$$?; tests/slurm/cluster.sh down; exit $$rc
 
 lint: $(STAMP) ## ruff lint (incl. complexity and RUF rules) and format check
 	$(BIN)/ruff check .
