@@ -147,6 +147,7 @@ forcing:
   amp_x_max: 2.0
   normalisation: authors_code
 engine:
+  _target_: sweep.engines.sb3.train.Runner
   name: sb3
   device: cpu
   precision: fp32
@@ -154,6 +155,7 @@ engine:
   threads: 0
 seed: 0
 name: headline
+grid: null
 runs_dir: runs
 total_steps: 100000
 torch_threads: 1
