@@ -1,0 +1,10 @@
+- experiment=viscous_curves
+- name=headline
+- scale=quick
+- keep_replay_buffer=true
+- disturbance=two_pulses
+- env.kwargs.backend=torch
+- env.kwargs.dtype=float32
+- obs=pressure
+- seed=4
+- total_steps=100000
