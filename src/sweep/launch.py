@@ -84,7 +84,7 @@ def main(cfg: DictConfig) -> float | None:
     from sweep.cell.compose import check_folder, compose
     from sweep.engines import runner
     from sweep.ledger.lock import LockHeld
-    from sweep.ledger.signals import Interrupted, stop_on_signals
+    from sweep.ledger.signals import as_interrupted, stop_on_signals
 
     out = HydraConfig.get().runtime.output_dir
     command = "python -m sweep.launch " + " ".join(shlex.quote(a) for a in sys.argv[1:])
@@ -99,9 +99,12 @@ def main(cfg: DictConfig) -> float | None:
             log.error("%s", exc)
             raise
         _fail(exc, EXIT_CONFIG if isinstance(exc, ConfigError) else EXIT_LOCKED)
-    except Interrupted as exc:
-        log.warning("%s: %s; status.json says interrupted, relaunch to resume", out, exc)
-        raise SystemExit(128 + exc.signum) from None
+    except BaseException as exc:
+        stop = as_interrupted(exc)  # also when a library turned it into another error
+        if stop is None:
+            raise
+        log.warning("%s: %s; status.json says interrupted, relaunch to resume", out, stop)
+        raise SystemExit(128 + stop.signum) from None
     return status.get("steps")
 
 

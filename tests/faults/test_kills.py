@@ -43,6 +43,15 @@ def test_fast_kills_resume_exactly(tmp_path, request, agent, fault):
         harness.assert_sac_state(got)
 
 
+#: SIGTERM inside ``model.save``: the 6th write into the first checkpoint's save buffer is
+#: inside ``torch.save``, whose zip writer turns the signal's exception into a RuntimeError
+@pytest.mark.parametrize("engine", harness.ENGINES)
+def test_sigterm_inside_a_model_save_is_a_stop(tmp_path, request, engine):
+    ref = request.getfixturevalue("short_ref" if engine == "sb3" else "short_population_ref")
+    d, _ = harness.kill_case(harness.SHORT, tmp_path, "save:6:TERM", engine=engine)
+    harness.assert_same(harness.ledger(d), ref)
+
+
 #: a perturbed run killed mid-episode (step 350: resumed from the step-300 checkpoint, so the
 #: noise generator and the lag state must come back as they were), the rest in the slow tier
 PERTURBED_KILLS = ["step:350", *[pytest.param(f, marks=SLOW) for f in ("write:8", "eval:3:TERM")]]

@@ -87,3 +87,35 @@ def test_a_second_signal_does_not_cut_the_cleanup(script, rc):
     )
     assert "cleanup done" in r.stdout, r.stderr[-2000:]
     assert r.returncode == rc, r.stderr[-2000:]
+
+
+#: SIGTERM while ``torch.save`` writes: torch's zip writer ends with its own error, whose
+#: context is the signal's exception
+IN_TORCH_SAVE = r"""
+import io, os, signal, torch
+from sweep.ledger.signals import Interrupted, as_interrupted, stop_on_signals
+
+class Buffer(io.BytesIO):
+    writes = 0
+    def write(self, b):
+        Buffer.writes += 1
+        if Buffer.writes == 3:
+            os.kill(os.getpid(), signal.SIGTERM)
+        return super().write(b)
+
+with stop_on_signals():
+    try:
+        torch.save({"w": torch.zeros(100)}, Buffer())
+    except BaseException as exc:
+        found = as_interrupted(exc)
+        print(type(exc).__name__, type(found).__name__, found.signum == signal.SIGTERM)
+print(as_interrupted(RuntimeError("no signal")), as_interrupted(Interrupted(signal.SIGINT)).signum)
+"""
+
+
+def test_a_signal_that_a_library_turned_into_another_error_is_still_found():
+    r = subprocess.run(
+        [sys.executable, "-c", IN_TORCH_SAVE], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.split() == ["RuntimeError", "Interrupted", "True", "None", "2"], r.stdout

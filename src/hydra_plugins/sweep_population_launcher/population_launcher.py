@@ -197,7 +197,7 @@ class PopulationLauncher(Launcher):
         ]
 
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
-        from sweep.ledger.signals import Interrupted
+        from sweep.ledger.signals import as_interrupted
 
         setup_globals()
         configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
@@ -220,9 +220,12 @@ class PopulationLauncher(Launcher):
             try:
                 for fn, args, members in tasks:
                     self._collect(results, members, fn, args)
-            except Interrupted as exc:  # the members say interrupted; a relaunch resumes
-                log.warning("%s; status.json says interrupted, relaunch to resume", exc)
-                raise SystemExit(128 + exc.signum) from None
+            except BaseException as exc:  # the members say interrupted; a relaunch resumes
+                stop = as_interrupted(exc)
+                if stop is None:
+                    raise
+                log.warning("%s; status.json says interrupted, relaunch to resume", stop)
+                raise SystemExit(128 + stop.signum) from None
         else:
             with ProcessPoolExecutor(self.processes, mp_context=get_context("spawn")) as pool:
                 futures = [(pool.submit(fn, *args), members) for fn, args, members in tasks]
@@ -276,9 +279,14 @@ class PopulationLauncher(Launcher):
 
     @staticmethod
     def _collect(results, members, fn, args, future=None) -> None:
+        from sweep.ledger.signals import as_interrupted
+
         try:
             out = future.result() if future is not None else fn(*args)
         except Exception as exc:  # one failed population does not stop the others
+            stop = as_interrupted(exc)
+            if stop is not None:  # a signal that a library turned into another error
+                raise stop from None
             log.error("%s failed: %s", [str(m[4]) for m in members], exc)
             for m in members:
                 results[m[0]] = exc

@@ -8,7 +8,9 @@ default, or ``TERM``, ``INT``, ``USR2``) to the process itself at the n-th occur
   half the bytes; nothing has been renamed yet);
 - ``commit``: right after a checkpoint's marker is committed;
 - ``eval``: during a checkpoint's evaluation (after its first evaluation disturbance);
-- ``step``: at env step n of training (the counter is the global step, not occurrences).
+- ``step``: at env step n of training (the counter is the global step, not occurrences);
+- ``save``: inside a model's serialisation (``model.save`` into a :class:`SaveBuffer`:
+  each write into one is an occurrence, so most land inside ``torch.save``).
 
 The tests kill a run at many such points and compare the relaunched run with an
 uninterrupted one; nothing else reads this variable.
@@ -16,6 +18,7 @@ uninterrupted one; nothing else reads this variable.
 
 from __future__ import annotations
 
+import io
 import os
 import signal
 from collections import Counter
@@ -45,3 +48,11 @@ def hit(event: str, step: int | None = None) -> None:
         fire = _counts[event] == plan[1]
     if fire:
         os.kill(os.getpid(), plan[2])
+
+
+class SaveBuffer(io.BytesIO):
+    """The in-memory file a model is saved into; each write is a ``save`` event."""
+
+    def write(self, b, /) -> int:  # type: ignore[override]
+        hit("save")
+        return super().write(b)

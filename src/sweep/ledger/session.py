@@ -44,7 +44,7 @@ from sweep.ledger.rundir import (
     now_iso,
     truncate_rows,
 )
-from sweep.ledger.signals import Interrupted
+from sweep.ledger.signals import as_interrupted
 
 log = logging.getLogger("sweep.train")
 
@@ -354,13 +354,16 @@ class RunSession:
         self.finish_storage()
 
     def stopped(self, exc: BaseException) -> None:
-        """Record why a run stopped: ``interrupted`` for signals, ``failed`` otherwise."""
+        """Record why a run stopped: ``interrupted`` for signals (also when a library turned
+        the signal's exception into another error), ``failed`` otherwise."""
         self.flush_safely()
-        stop = isinstance(exc, Interrupted | KeyboardInterrupt | SystemExit)
+        signalled = as_interrupted(exc)
+        stop = signalled is not None or isinstance(exc, KeyboardInterrupt | SystemExit)
+        why = signalled or exc
         self.status = self.run.write_status(
             state="interrupted" if stop else "failed",
             wall_time=round(self.clock(), 3),
-            error=f"{type(exc).__name__}: {exc}",
+            error=f"{type(why).__name__}: {why}",
             stopped=now_iso(),
         )
 

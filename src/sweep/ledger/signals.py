@@ -4,7 +4,10 @@ pre-timeout signal.
 - SIGTERM (what SLURM and most schedulers send before SIGKILL) and SIGINT (Ctrl-C) raise
   :class:`Interrupted` in the main thread wherever it is; the run flushes its rows, writes
   ``status.json`` as ``interrupted`` and the process exits with 128 + the signal number.
-  Every committed row and checkpoint is kept; the relaunch resumes exactly.
+  Every committed row and checkpoint is kept; the relaunch resumes exactly. A library may
+  turn the :class:`Interrupted` into another error on its way out (torch's zip writer
+  does, when the signal lands inside ``model.save``): :func:`as_interrupted` finds it in
+  the error's chain, so such a stop is still a stop.
 - The submitit launcher asks SLURM for a warning signal ``signal_delay_s`` seconds before
   the time limit (``SIGUSR2``, or ``$SUBMITIT_PREEMPT_SIGNAL``) and installs a handler that
   requeues the job. While a TD3 run trains, that handler is deferred: the run takes a
@@ -29,6 +32,24 @@ class Interrupted(BaseException):
     def __init__(self, signum: int) -> None:
         super().__init__(f"stopped by {signal.Signals(signum).name}")
         self.signum = signum
+
+
+def as_interrupted(exc: BaseException) -> Interrupted | None:
+    """The :class:`Interrupted` behind ``exc``: ``exc`` itself, or one in its chain of
+    causes and contexts (an error raised while the signal's exception unwound), else None.
+
+    A SIGTERM during ``torch.save`` surfaces as ``RuntimeError: [enforce fail at
+    inline_container.cc] unexpected pos``, whose context is the :class:`Interrupted`."""
+    todo, seen = [exc], set()
+    while todo:
+        e = todo.pop()
+        if isinstance(e, Interrupted):
+            return e
+        if id(e) in seen:
+            continue
+        seen.add(id(e))
+        todo += [c for c in (e.__context__, e.__cause__) if c is not None]
+    return None
 
 
 def preempt_signal() -> int:

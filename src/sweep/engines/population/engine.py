@@ -42,6 +42,7 @@ from sweep.engines.population.sb3_models import (
 from sweep.engines.population.schedule import MemberSchedule
 from sweep.engines.population.streams import MemberStreams
 from sweep.engines.population.trainer import Hooks, PopulationTrainer
+from sweep.ledger import faults
 from sweep.ledger.session import RunSession
 
 #: The replay file of a member's resume checkpoint: its ring in storage order with
@@ -222,7 +223,7 @@ def _finals(session: RunSession) -> None:
 
 
 def _zip(template, learner, p: int, steps: int, seed: int) -> bytes:
-    buf = io.BytesIO()
+    buf = faults.SaveBuffer()
     save_member(template, learner, p, buf, steps, seed)
     return buf.getvalue()
 

@@ -7,7 +7,6 @@ killed at any instant resumes exactly.
 
 from __future__ import annotations
 
-import io
 import logging
 import sys
 import time
@@ -52,7 +51,7 @@ class CheckpointEvalCallback(BaseCallback):
         step = self.num_timesteps
         faults.hit("step", step)
         if step % self.every == 0 or step == self.total:
-            buf = io.BytesIO()
+            buf = faults.SaveBuffer()
             self.model.save(buf)
             self.session.evaluate(step, buf.getvalue(), PolicyController(self.model))
             self.pending = True

@@ -22,6 +22,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sweep.ledger import faults
+
 BUFFER_FIELDS = ("observations", "next_observations", "actions", "rewards", "dones", "timeouts")
 
 
@@ -115,7 +117,7 @@ def restore_state(model, state: dict[str, Any]) -> None:
 
 def checkpoint_files(model, names: dict[str, str]) -> dict[str, bytes]:
     """The resume checkpoint's files of an SB3 model (``names``: role → file name)."""
-    mbuf = io.BytesIO()
+    mbuf = faults.SaveBuffer()
     model.save(mbuf)
     return {
         names["model"]: mbuf.getvalue(),
