@@ -193,6 +193,7 @@ _VISCOUS_RL: dict[str, Any] = {
     "agent": "td3",
     "disturbance": "two_pulses",
     "memory": 4,
+    "fidelity": "paper",  # a run with the authors' code settings is another agent
 }
 _OBS_NAMES = {"pressure": "pressure", "no_wake": "no pressure"}
 

@@ -81,6 +81,21 @@ def test_viscous_claims_follow_the_rank_test(tmp_path):
     assert ext.verdict.startswith("holds for pressure (Wilcoxon p = 0.031); not shown for no")
 
 
+def test_a_run_with_the_authors_settings_is_not_one_of_the_policies(tmp_path):
+    """``fidelity=authors_code`` changes the sensors and the target noise: its seed is not a
+    sixth pressure policy of the paper's agent."""
+    _viscous_rl(tmp_path, "pressure", {"representative": [81, 82, 84, 85, 86]}, 100_000)
+    _viscous_rl(tmp_path, "no_wake", {"representative": [78, 79, 80, 77, 76]}, 100_000)
+    authors = write_run(
+        tmp_path, "a", "viscous", "two_pulses", "pressure", 4, "td3", 0,
+        finals={"representative": (episodes([40.0], env="viscous"), None, None)},
+    )  # fmt: skip
+    _set(authors, total_steps=100_000, fidelity="authors_code")
+    (pressure,) = _rows(tmp_path)[PRESSURE]
+    assert pressure.budget == "10^5 steps, 5 + 5 seeds", pressure
+    assert pressure.ours.startswith("83.6 ± 1.9 vs 78.0 ± 1.4"), pressure
+
+
 def test_verdicts_turn_when_the_order_does(tmp_path):
     _viscous_rl(tmp_path, "pressure", {"representative": [70, 71, 72, 73, 69]}, 20_000)
     _viscous_rl(tmp_path, "no_wake", {"representative": [78, 79, 80, 81, 82]}, 20_000)
