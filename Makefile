@@ -46,7 +46,7 @@ lint: $(STAMP) ## ruff lint (incl. complexity and RUF rules) and format check
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
-typecheck: $(STAMP) ## mypy on src/sweep and analysis
+typecheck: $(STAMP) ## mypy on src/sweep, the Hydra launcher plugins (src/hydra_plugins) and analysis
 	$(BIN)/mypy
 
 format: $(STAMP) ## ruff format and autofix

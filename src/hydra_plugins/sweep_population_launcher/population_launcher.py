@@ -131,8 +131,8 @@ class PopulationLauncher(Launcher):
             raise ValueError(f"hydra.launcher.submitit must be local or slurm, got {submitit!r}")
         self.submitit = submitit
         self.queue = queue
-        self.config = None
-        self.hydra_context = None
+        self.config: DictConfig | None = None  # set by setup, before any launch
+        self.hydra_context: Any = None
 
     def setup(self, *, hydra_context, task_function, config: DictConfig) -> None:
         self.config, self.hydra_context = config, hydra_context
@@ -199,6 +199,7 @@ class PopulationLauncher(Launcher):
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
         from sweep.ledger.signals import as_interrupted
 
+        assert self.config is not None, "Hydra calls setup before launch"
         setup_globals()
         configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
         _log_like_a_job()
