@@ -53,6 +53,6 @@ def hit(event: str, step: int | None = None) -> None:
 class SaveBuffer(io.BytesIO):
     """The in-memory file a model is saved into; each write is a ``save`` event."""
 
-    def write(self, b, /) -> int:  # type: ignore[override]
+    def write(self, b, /) -> int:
         hit("save")
         return super().write(b)
