@@ -36,6 +36,13 @@ is published whole but for its lock and temporary files and its unfinished table
 ``transfer.json``, every controller's ``source.json`` and each table that has its
 ``meta.json`` (the ledger writes it last), with ``episodes.csv`` and ``series.csv``.
 
+A run folder whose published copy is another run (its ``status.json`` was started at
+another time: e.g. a run started again from step 0 after its folder was lost with a
+machine, under the same ``name=``) is refused, one line each, and the command exits 1:
+copying it would replace the published run's rows, policy and final evaluations with
+another policy's. Launch the new run under another ``name=``, or pass ``--replace`` to
+replace the published one on purpose.
+
 Unfinished runs (``running``, ``interrupted``, ``failed``, no readable status) are skipped,
 one line each, unless ``--include-incomplete``. Publishing again updates what changed: a
 file is rewritten only when its bytes differ (through a temporary file in the same folder,
@@ -51,6 +58,7 @@ Prints one line per run copied and the total size.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import subprocess
@@ -85,6 +93,30 @@ MAX_NPZ_BYTES = 2_000_000
 #: the size DEST may reach (bytes): ``results/`` stays a small download
 MAX_TOTAL_BYTES = 120_000_000
 MB = 1e6
+
+
+def other_run(run: Path, dest_run: Path) -> str | None:
+    """Why ``dest_run`` holds another run than ``run`` (both ``status.json`` name when they
+    were started, at different times), or None: the same run, or nothing published yet."""
+
+    def status(d: Path) -> dict[str, Any]:
+        try:
+            st = json.loads((d / "status.json").read_text())
+        except (OSError, ValueError):
+            return {}
+        return st if isinstance(st, dict) else {}
+
+    mine, theirs = status(run), status(dest_run)
+    if not mine.get("started") or not theirs.get("started"):
+        return None
+    if mine["started"] == theirs["started"]:
+        return None
+    return (
+        f"the published copy is another run (started {theirs['started']}, "
+        f"{theirs.get('steps', '?')}/{theirs.get('total_steps', '?')} steps, "
+        f"{theirs.get('state', 'unknown')}) than this one (started {mine['started']}, "
+        f"{mine.get('steps', '?')}/{mine.get('total_steps', '?')} steps)"
+    )
 
 
 @dataclass
@@ -331,12 +363,17 @@ def publish(
     dry_run: bool = False,
     echo=print,
     max_total_bytes: int = MAX_TOTAL_BYTES,
+    replace: bool = False,
 ) -> list[Published]:
     """Publish every (finished, unless ``include_incomplete``) run folder below
     ``runs_dir`` into ``dest``; ``echo`` gets the lines to print. Nothing is written when
-    ``dest`` would grow past ``max_total_bytes`` (:class:`OverBudget`)."""
+    ``dest`` would grow past ``max_total_bytes`` (:class:`OverBudget`). A run whose
+    published copy is another run (:func:`other_run`) is left as it is unless ``replace``;
+    the others are published, then :class:`Refused` names the refused ones."""
     policies: dict[Path, dict[str, bytes] | str] = {}
-    plan = _publish(runs_dir, dest, include_incomplete, max_npz_bytes, True, None, policies)
+    refused: list[str] = []
+    args = (include_incomplete, max_npz_bytes)
+    plan = _publish(runs_dir, dest, *args, True, None, policies, replace, [])
     now = sum(f.stat().st_size for f in dest.rglob("*") if f.is_file()) if dest.is_dir() else 0
     after = now + sum(r.growth for r in plan)
     if after > max_total_bytes:
@@ -345,7 +382,9 @@ def publish(
             f"its budget of {max_total_bytes / MB:g} MB (--max-total-mb); nothing written"
         )
     echo(f"{dest}: {after / MB:.2f} MB in all once published (budget {max_total_bytes / MB:g} MB)")
-    done = _publish(runs_dir, dest, include_incomplete, max_npz_bytes, dry_run, echo, policies)
+    done = _publish(runs_dir, dest, *args, dry_run, echo, policies, replace, refused)
+    if refused:
+        raise Refused(refused)
     return [r for r in done if r.run.name != STUDY_MARK]
 
 
@@ -353,7 +392,40 @@ class OverBudget(Exception):
     """Publishing would take DEST past its size budget."""
 
 
+class Refused(Exception):
+    """Some run folders were not published: their published copies are other runs."""
+
+    def __init__(self, runs: list[str]) -> None:
+        super().__init__(
+            f"{len(runs)} run folder{'s' if len(runs) > 1 else ''} not published, the "
+            f"published copy being another run: {', '.join(runs)}; launch the new run under "
+            "another name=, or pass --replace to replace the published one"
+        )
+        self.runs = runs
+
+
 STUDY_MARK = "\0study"
+
+
+def _publish_one(
+    run: Path,
+    dest_run: Path,
+    max_npz_bytes: int,
+    dry_run: bool,
+    policies: dict[Path, dict[str, bytes] | str],
+) -> Published:
+    """:func:`publish_run` with the run's policy made once for both passes of
+    :func:`publish` (in ``policies``; a str: why there is none, said as left out)."""
+    if run not in policies:
+        try:
+            policies[run] = policy_files(run)
+        except PolicyUnreadable as exc:
+            policies[run] = f"policy/ (no policy made: {exc})"
+    made = policies[run]
+    res = publish_run(run, dest_run, max_npz_bytes, dry_run, made if isinstance(made, dict) else {})
+    if isinstance(made, str):
+        res.left_out.append(made)
+    return res
 
 
 def _publish(
@@ -364,6 +436,8 @@ def _publish(
     dry_run: bool,
     echo: Any,
     policies: dict[Path, dict[str, bytes] | str],
+    replace: bool = False,
+    refused: list[str] | None = None,
 ) -> list[Published]:
     """One pass of :func:`publish` (``echo`` None: silent); the studies' results follow the
     runs', marked by :data:`STUDY_MARK` as their ``run`` name."""
@@ -371,7 +445,7 @@ def _publish(
     root = runs_dir.resolve()
     runs = find_runs(root)
     done: list[Published] = []
-    skipped = 0
+    skipped = n_refused = 0
     for run in runs:
         rel = run.path.relative_to(root)
         state = run.status.get("state") or "unknown (no readable status.json)"
@@ -379,16 +453,14 @@ def _publish(
             skipped += 1
             echo(f"skipped {rel}: state {state} (--include-incomplete copies it)")
             continue
-        if run.path not in policies:  # made once for both passes; a str: why there is none
-            try:
-                policies[run.path] = policy_files(run.path)
-            except PolicyUnreadable as exc:
-                policies[run.path] = f"policy/ (no policy made: {exc})"
-        made = policies[run.path]
-        policy = made if isinstance(made, dict) else {}
-        res = publish_run(run.path, dest / rel, max_npz_bytes, dry_run, policy)
-        if isinstance(made, str):
-            res.left_out.append(made)
+        other = None if replace else other_run(run.path, dest / rel)
+        if other:
+            n_refused += 1
+            if refused is not None:
+                refused.append(str(rel))
+            echo(f"refused {rel}: {other}; it stays published (--replace replaces it)")
+            continue
+        res = _publish_one(run.path, dest / rel, max_npz_bytes, dry_run, policies)
         done.append(res)
         what = "" if run.complete else f", state {state}: incomplete, copied on request"
         if (run.path / ".lock").exists():
@@ -423,6 +495,7 @@ def _publish(
         + (f" and {len(studies)} transfer studies" if studies else "")
         + f" from {runs_dir} to {dest}"
         + (f" ({skipped} unfinished skipped)" if skipped else "")
+        + (f" ({n_refused} refused: published copies of other runs)" if n_refused else "")
         + f": {sum(r.written for r in (*done, *studies))} files written, "
         f"total {total / MB:.2f} MB"
     )
@@ -503,6 +576,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         help=f"the size --to may reach, MB (default {MAX_TOTAL_BYTES / MB:g}); over it "
         "nothing is written",
     )
+    parser.add_argument(
+        "--replace",
+        action="store_true",
+        help="replace a published run by another run of the same folder (by default refused)",
+    )
     parser.add_argument("-n", "--dry-run", action="store_true", help="say what would be copied")
     args = parser.parse_args(argv)
     src, dest = args.runs.resolve(), args.to.resolve()
@@ -524,10 +602,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             int(args.max_npz_mb * MB),
             args.dry_run,
             max_total_bytes=int(args.max_total_mb * MB),
+            replace=args.replace,
         )
     except OverBudget as exc:
         print(f"analysis publish: {exc}", file=sys.stderr)
         return 2
+    except Refused as exc:
+        if not args.dry_run and write_inventory(args.to):
+            print(f"{args.to / 'README.md'}: inventory rewritten")
+        print(f"analysis publish: {exc}", file=sys.stderr)
+        return 1
     if not args.dry_run and write_inventory(args.to):
         print(f"{args.to / 'README.md'}: inventory rewritten")
     return 0

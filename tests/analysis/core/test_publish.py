@@ -277,3 +277,47 @@ def test_an_extended_runs_kept_budget_is_published_and_read(tmp_path, capsys):
         (200_000, "final", 86.0),
     ]
     assert list(load_episodes([done], ["representative"])["total_steps"]) == [200_000]
+
+
+def test_a_different_run_of_a_published_folder_is_refused_unless_replace(tmp_path, capsys):
+    """A run started again from step 0 under the same name (its folder lost with a
+    machine) is another policy: publishing it must not replace the published run's rows,
+    final evaluations and policy. It is refused with one line naming both runs, the
+    command exits 1, the other runs are still published; ``--replace`` replaces it."""
+    src, dest = tmp_path / "runs", tmp_path / "pub"
+    first = {"started": "2026-12-24T11:42:36"}
+    old, seed1 = (
+        fx.write_run(src, "headline", *VISCOUS, "td3", seed, finals=fx._table_finals(80.0, -40.0),
+                     total_steps=100_000, status=first)
+        for seed in (0, 1)
+    )  # fmt: skip
+    assert main(["publish", "--runs", str(src), "--to", str(dest)]) == 0
+    rel = old.relative_to(src)
+    published = {f: (dest / rel / f).read_bytes() for f in files(dest / rel)}
+
+    # seed 0 again, from step 0 and to a longer budget; seed 1 changed but the same run
+    st = json.loads((old / "status.json").read_text())
+    (old / "status.json").write_text(
+        json.dumps({**st, "started": "2026-12-24T18:51:38", "total_steps": 200_000})
+    )
+    for f in (old / "final").rglob("episodes.csv"):
+        f.write_text(f.read_text().replace("80.0", "70.0"))
+    with open(seed1 / "evaluations.csv", "a") as fh:
+        fh.write("50000,one_pulse,1000000,1.0,200,0.1,1.0,0.01,,False,99.0\n")
+    capsys.readouterr()
+    assert main(["publish", "--runs", str(src), "--to", str(dest)]) == 1
+    out, err = capsys.readouterr()
+    (line,) = [ln for ln in out.splitlines() if ln.startswith(f"refused {rel}:")]
+    assert "started 2026-12-24T11:42:36" in line and "started 2026-12-24T18:51:38" in line
+    assert "(1 refused: published copies of other runs)" in out.splitlines()[-1]
+    assert f"not published, the published copy being another run: {rel}" in err
+    assert "--replace" in err
+    assert {f: (dest / rel / f).read_bytes() for f in files(dest / rel)} == published
+    assert (dest / seed1.relative_to(src) / "evaluations.csv").read_bytes() == (
+        seed1 / "evaluations.csv"
+    ).read_bytes()  # the same run of another folder is still updated
+
+    assert main(["publish", "--runs", str(src), "--to", str(dest), "--replace"]) == 0
+    st = json.loads((dest / rel / "status.json").read_text())
+    assert st["started"] == "2026-12-24T18:51:38" and st["total_steps"] == 200_000
+    assert main(["publish", "--runs", str(src), "--to", str(dest)]) == 0  # now the same run
