@@ -1,0 +1,11 @@
+- experiment=viscous_curves
+- scale=quick
+- keep_replay_buffer=true
+- disturbance=two_pulses
+- env.kwargs.backend=torch
+- env.kwargs.dtype=float32
+- name=headline_authors
+- obs=pressure
+- seed=0
+- total_steps=100000
+- fidelity=authors_code
