@@ -58,7 +58,6 @@ Prints one line per run copied and the total size.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import re
 import subprocess
@@ -70,7 +69,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .load import SOURCE_FILE, STUDY_FILE, find_runs, find_studies
+from .load import SOURCE_FILE, STUDY_FILE, find_runs, find_studies, read_status
 
 #: run-folder files published when present (relative to the run folder)
 RUN_FILES: tuple[str, ...] = (
@@ -98,18 +97,8 @@ MB = 1e6
 def other_run(run: Path, dest_run: Path) -> str | None:
     """Why ``dest_run`` holds another run than ``run`` (both ``status.json`` name when they
     were started, at different times), or None: the same run, or nothing published yet."""
-
-    def status(d: Path) -> dict[str, Any]:
-        try:
-            st = json.loads((d / "status.json").read_text())
-        except (OSError, ValueError):
-            return {}
-        return st if isinstance(st, dict) else {}
-
-    mine, theirs = status(run), status(dest_run)
-    if not mine.get("started") or not theirs.get("started"):
-        return None
-    if mine["started"] == theirs["started"]:
+    mine, theirs = read_status(run), read_status(dest_run)
+    if not mine.get("started") or not theirs.get("started") or mine["started"] == theirs["started"]:
         return None
     return (
         f"the published copy is another run (started {theirs['started']}, "
