@@ -107,8 +107,10 @@ def _get(doc: Any, dotted: str, default: Any = None) -> Any:
 
 
 def host_of(status: dict[str, Any]) -> str:
-    """The host a run ran on: ``<model> (<isa>: <flags>)``, ``mixed: …`` when its launches
-    ran on several hosts, ``not recorded`` for a folder written before hosts were."""
+    """The host a run ran on: ``<model>[, family <family>.<model number>] (<isa>: <flags>)``
+    (the family where ``status.json`` has it: one model name can cover CPU generations of
+    very different speed), ``mixed: …`` when its launches ran on several hosts, ``not
+    recorded`` for a folder written before hosts were."""
     hosts = [h for h in status.get("launch_hosts") or [] if isinstance(h, str)]
     if len(hosts) > 1:
         return "mixed: " + "; ".join(hosts)
@@ -116,7 +118,8 @@ def host_of(status: dict[str, Any]) -> str:
     if not isinstance(cpu, dict) or not cpu.get("model"):
         return NOT_RECORDED
     flags = " ".join(cpu.get("flags") or []) or "none of AVX2/AVX-512/AMX"
-    return f"{cpu['model']} ({cpu.get('isa', '?')}: {flags}; {cpu.get('cores', '?')} cores)"
+    model = cpu["model"] + (f", family {cpu['family']}" if cpu.get("family") else "")
+    return f"{model} ({cpu.get('isa', '?')}: {flags}; {cpu.get('cores', '?')} cores)"
 
 
 def _setup(config: dict[str, Any], status: dict[str, Any]) -> tuple[str, float]:

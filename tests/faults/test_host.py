@@ -38,6 +38,15 @@ def test_parse_keeps_the_model_and_only_the_relevant_flags_in_a_fixed_order():
     assert host.isa_level(["avx2", "avx512f"]) == "AVX-512" and host.isa_level([]) == "below AVX2"
 
 
+def test_parse_keeps_the_cpu_family_and_model_number_where_given():
+    zen3 = host.parse({**EPYC_AVX2, "CPU family": "25", "Model": "1"}, {})
+    assert zen3["family"] == "25.1" and zen3["model"] == "AMD EPYC 7B12"
+    cpuinfo = host._key_values(XEON_AMX + "cpu family\t: 6\nmodel\t\t: 143\n")
+    assert host.parse({}, cpuinfo)["family"] == "6.143"  # /proc/cpuinfo where no lscpu
+    assert "family" not in host.parse(EPYC_AVX2, {})  # neither says: not made up
+    assert host.parse({"CPU family": "25", "Model": "-"}, {})["family"] == "25.?"
+
+
 def test_this_hosts_cpu_agrees_with_proc_cpuinfo():
     info = host.cpu_info()
     cpuinfo = Path("/proc/cpuinfo")
@@ -49,6 +58,8 @@ def test_this_hosts_cpu_agrees_with_proc_cpuinfo():
     assert set(info["flags"]) == have & set(host.RELEVANT_FLAGS)
     # lscpu's model name is /proc/cpuinfo's (lscpu reads it there on x86)
     assert info["model"].split() == fields.get("model name", info["model"]).split()
+    if "cpu family" in fields:  # x86: lscpu's CPU family and Model are cpuinfo's
+        assert info["family"] == f"{fields['cpu family']}.{fields.get('model', '?')}"
 
 
 def test_launch_hosts_accumulate_and_mark_unrecorded_launches():

@@ -77,8 +77,21 @@ def isa_level(flags: tuple[str, ...] | list[str]) -> str:
     return "below AVX2"
 
 
+def _family(lscpu: dict[str, str], cpuinfo: dict[str, str]) -> str | None:
+    """``<CPU family>.<model>`` (lscpu's ``CPU family`` and ``Model``, /proc/cpuinfo's ``cpu
+    family`` and ``model``), or None where neither says: one model name ("AMD EPYC") covers
+    CPU generations that run the same work at very different speeds."""
+    family = lscpu.get("CPU family") or cpuinfo.get("cpu family")
+    number = lscpu.get("Model") or cpuinfo.get("model")
+    if not family or not family.strip().isdigit():
+        return None
+    number = number.strip() if number and number.strip().isdigit() else "?"
+    return f"{family.strip()}.{number}"
+
+
 def parse(lscpu: dict[str, str], cpuinfo: dict[str, str]) -> dict[str, Any]:
-    """``{"model", "flags", "isa", "cores"}`` from lscpu's and /proc/cpuinfo's fields."""
+    """``{"model", "family", "flags", "isa", "cores"}`` from lscpu's and /proc/cpuinfo's
+    fields (``family`` only where they give it)."""
     model = lscpu.get("Model name") or cpuinfo.get("model name") or platform.processor()
     flag_line = lscpu.get("Flags") or cpuinfo.get("flags") or ""
     present = set(flag_line.split())
@@ -87,7 +100,11 @@ def parse(lscpu: dict[str, str], cpuinfo: dict[str, str]) -> dict[str, Any]:
         cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):  # not on Linux
         cores = os.cpu_count() or 0
-    return {"model": model or "unknown", "flags": flags, "isa": isa_level(flags), "cores": cores}
+    info: dict[str, Any] = {"model": model or "unknown"}
+    family = _family(lscpu, cpuinfo)
+    if family:
+        info["family"] = family
+    return {**info, "flags": flags, "isa": isa_level(flags), "cores": cores}
 
 
 @functools.cache

@@ -119,6 +119,19 @@ def test_hosts_label_the_cpu_or_say_mixed_or_not_recorded():
     assert mixed == "mixed: not recorded; vm: X (AVX2)"
 
 
+def test_one_model_name_of_two_cpu_families_is_two_hosts(tmp_path):
+    """ "AMD EPYC" names Zen 1 (family 23) and Zen 3 (family 25) alike; they ran the same
+    viscous lane at ≈ 12 and ≈ 20 steps/s, so their rows must not be pooled."""
+    zen1, zen3 = {**EPYC, "family": "23.1"}, {**EPYC, "family": "25.1"}
+    assert costs.host_of({"cpu": zen3}) == "AMD EPYC 7B12, family 25.1 (AVX2: avx2 fma; 2 cores)"
+    for seed, (cpu, wall) in enumerate([(zen1, 4000.0), (zen1, 4200.0), (zen3, 2500.0)]):
+        _run(tmp_path, "wagner_boxplots", seed, _done(wall, cpu=cpu))
+    by_host = costs.tables(costs.run_cost(r) for r in costs.find_runs(tmp_path))
+    assert len(by_host) == 2
+    assert _row(by_host, "family 23.1", "wagner_boxplots", "quick").done == [4000.0, 4200.0]
+    assert _row(by_host, "family 25.1", "wagner_boxplots", "quick").done == [2500.0]
+
+
 def test_the_cli_prints_one_markdown_table_per_host(runs, capsys):
     assert main(["costs", "--runs", str(runs), "--format", "md"]) == 0
     out = capsys.readouterr().out
