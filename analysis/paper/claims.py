@@ -239,7 +239,8 @@ def _ms(x: pd.Series) -> str:
 
 
 def _budget_text(total: int, seeds: Sequence[int], open_runs: Sequence[Run]) -> str:
-    text = f"{steps_text(total)} steps, {' + '.join(map(str, seeds))} seeds"
+    counts = " + ".join(map(str, seeds))
+    text = f"{steps_text(total)} steps, {counts} {'seed' if list(seeds) == [1] else 'seeds'}"
     return text + (f"; {_not_finished(open_runs)}" if open_runs else "")
 
 

@@ -141,6 +141,14 @@ def test_one_seed_verdicts_have_no_rank_test(tmp_path):
     assert rep.verdict.startswith("not shown for pressure (1 seed: no rank test)")
 
 
+def test_one_agent_of_one_seed_reads_one_seed(tmp_path):
+    _viscous_rl(tmp_path, "pressure", {"representative": [85.0], "extreme": [-38.0]}, 200_000)
+    _p(tmp_path, 0.5, 76.0, -82.0)
+    (rep,) = _rows(tmp_path)[REPRESENTATIVE]
+    assert rep.budget == "2·10^5 steps, 1 seed"
+    assert rep.verdict == "not shown for pressure (1 seed: no rank test)"
+
+
 def test_unfinished_runs_are_counted_not_used(tmp_path):
     _viscous_rl(tmp_path, "pressure", {"representative": [90.0]}, 100_000)
     run = tmp_path / "h" / "viscous__two_pulses__pressure__m4__td3" / "seed_0"
