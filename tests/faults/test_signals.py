@@ -33,6 +33,35 @@ def test_pre_timeout_signal_checkpoints_then_requeues(tmp_path, short_ref):
     harness.assert_same(harness.ledger(d), short_ref)
 
 
+@pytest.mark.parametrize("engine", harness.ENGINES)
+def test_pre_timeout_signal_inside_torch_save_still_requeues(tmp_path, engine, request):
+    """SLURM's pre-timeout signal while a checkpoint's model is being serialised (the 10th
+    write into its buffer: inside ``torch.save``). Passed on at once, submitit's exit would
+    unwind through torch's zip writer, which turns it into a RuntimeError: the job would
+    fail instead of being requeued. Deferred, the run (every member of a population)
+    checkpoints at its next rollout start, then submitit's handler requeues and exits; the
+    requeued launch resumes exactly."""
+    ref = request.getfixturevalue("short_ref" if engine == "sb3" else "short_population_ref")
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", "SWEEP_FAULT": "save:10:USR2"}
+    argv = harness.engine_args([*harness.SHORT, f"runs_dir={tmp_path}"], engine)
+    r = subprocess.run(
+        [sys.executable, "-m", "tests.faults.fake_submitit", *argv],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=900,
+    )  # fmt: skip
+    assert r.returncode == 255, r.stderr[-3000:]  # submitit's sys.exit(-1), not a failure
+    assert "RuntimeError" not in r.stderr, r.stderr[-3000:]
+    assert (tmp_path / "requeued").read_text() == "SIGUSR2"
+    d = harness.folder(tmp_path)
+    st = json.loads((d / "status.json").read_text())
+    assert st["state"] == "interrupted" and st["requeued"] is True, st
+    marks = sorted(int(p.stem.split("_")[1]) for p in d.glob("checkpoints/checkpoint_*.json"))
+    assert marks and marks[0] >= 100 and st["steps"] == marks[-1], (marks, st)
+    again = harness.launch(harness.SHORT, tmp_path, engine=engine)
+    log = again.stdout + again.stderr
+    assert again.returncode == 0 and f"from step {marks[-1]}" in log, log[-3000:]
+    harness.assert_same(harness.ledger(d), ref)
+
+
 @pytest.mark.slow
 def test_sigint_interrupts_and_resumes(tmp_path, short_ref):
     d, _ = harness.kill_case(harness.SHORT, tmp_path, "step:250:INT")

@@ -10,10 +10,11 @@ pre-timeout signal.
   the error's chain, so such a stop is still a stop.
 - The submitit launcher asks SLURM for a warning signal ``signal_delay_s`` seconds before
   the time limit (``SIGUSR2``, or ``$SUBMITIT_PREEMPT_SIGNAL``) and installs a handler that
-  requeues the job. While a TD3 run trains, that handler is deferred: the run takes a
-  resume checkpoint at the next rollout boundary (within one episode), writes
-  ``interrupted`` with ``requeued: true``, and only then calls submitit's handler, which
-  requeues the job and exits; the requeued job resumes from that checkpoint.
+  requeues the job. While a TD3 run trains (either engine), that handler is deferred: the
+  run takes a resume checkpoint at the next rollout boundary (within one episode; in a
+  population, every training member at its own), writes ``interrupted`` with
+  ``requeued: true``, and only then calls submitit's handler, which requeues the job and
+  exits; the requeued job resumes from that checkpoint.
 """
 
 from __future__ import annotations

@@ -42,7 +42,7 @@ from sweep.engines.population.sb3_models import (
 from sweep.engines.population.schedule import MemberSchedule
 from sweep.engines.population.streams import MemberStreams
 from sweep.engines.population.trainer import Hooks, PopulationTrainer
-from sweep.ledger import faults
+from sweep.ledger import faults, signals
 from sweep.ledger.session import RunSession
 
 #: The replay file of a member's resume checkpoint: its ring in storage order with
@@ -305,6 +305,9 @@ def _train(  # noqa: C901 (one lockstep loop)
     t0 = time.perf_counter()
     start = [sch.num_timesteps for sch in schedules]
     pending = [False] * P
+    # members that reached a rollout start (and so checkpointed) since SLURM's pre-timeout
+    # signal arrived: once every training member has, the job is requeued
+    since_signal: set[int] = set()
 
     def policy(p: int) -> PolicyController:
         template.policy.load_state_dict(member_policy_state(learner, p))
@@ -316,9 +319,7 @@ def _train(  # noqa: C901 (one lockstep loop)
         sessions[p].evaluate(step, zipped, policy(p))
         pending[p] = True
 
-    def rollout_start(p: int) -> None:
-        if not pending[p]:
-            return
+    def commit(p: int) -> None:
         step = schedules[p].num_timesteps
         names = sessions[p].names(step)
         state = {"engine": "population", "streams": streams[p].state(), "log": schedules[p].log}
@@ -329,6 +330,20 @@ def _train(  # noqa: C901 (one lockstep loop)
         }
         sessions[p].commit(step, files)
         pending[p] = False
+
+    def rollout_start(p: int) -> None:
+        signalled = signals.requeue.pending is not None
+        if signalled:
+            pending[p] = True
+        if pending[p]:
+            commit(p)
+        if signalled:
+            since_signal.add(p)
+            training = [q for q in active if not schedules[q].done]
+            if all(q in since_signal for q in training):
+                for q in training:
+                    sessions[q].requeued()
+                signals.requeue.fire()
 
     def done(p: int) -> None:
         steps = schedules[p].num_timesteps
@@ -345,6 +360,7 @@ def _train(  # noqa: C901 (one lockstep loop)
     trainer = PopulationTrainer(
         learner, buffer, envs, streams, schedules, cells[0].agent.params["action_noise_std"], hooks
     )
+    signals.requeue.deferring = True
     try:
         while not trainer.done():
             trainer.iterate()
@@ -355,6 +371,7 @@ def _train(  # noqa: C901 (one lockstep loop)
                 session.stopped(exc)
         raise
     finally:
+        signals.requeue.deferring = False
         progress.close()
     for p in active:
         _finals(sessions[p])
