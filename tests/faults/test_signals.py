@@ -62,6 +62,38 @@ def test_pre_timeout_signal_inside_torch_save_still_requeues(tmp_path, engine, r
     harness.assert_same(harness.ledger(d), ref)
 
 
+@pytest.mark.parametrize("engine", harness.ENGINES)
+def test_pre_timeout_signal_after_the_last_rollout_start_requeues_before_the_finals(
+    tmp_path, engine, request
+):
+    """SLURM's pre-timeout signal during the last checkpoint's evaluation (at the last
+    step: no rollout start follows). The run writes ``model.zip`` and records the end of
+    training, then requeues instead of starting the final evaluations, which could run
+    into the time limit; the requeued launch runs the finals only and matches an
+    uninterrupted run."""
+    ref = request.getfixturevalue("short_ref" if engine == "sb3" else "short_population_ref")
+    last_eval = len({(r["step"], r["eval_disturbance"]) for r in ref["evaluations"]})
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", "SWEEP_FAULT": f"eval:{last_eval}:USR2"}
+    args = (*harness.SHORT, "final_evals=[{disturbance: smooth, episodes: 2}]")
+    argv = harness.engine_args([*args, f"runs_dir={tmp_path}"], engine)
+    r = subprocess.run(
+        [sys.executable, "-m", "tests.faults.fake_submitit", *argv],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=900,
+    )  # fmt: skip
+    assert r.returncode == 255, r.stderr[-3000:]  # submitit's sys.exit(-1)
+    assert (tmp_path / "requeued").read_text() == "SIGUSR2"
+    d = harness.folder(tmp_path)
+    st = json.loads((d / "status.json").read_text())
+    total = ref["status"]["steps"]
+    assert st["state"] == "interrupted" and st["requeued"] is True, st
+    assert st["phase"] == "finals" and st["steps"] == total, st
+    assert (d / "model.zip").exists() and not list(d.glob("final/*/episodes.csv"))
+    again = harness.launch(args, tmp_path, engine=engine)
+    assert again.returncode == 0, (again.stdout + again.stderr)[-3000:]
+    harness.assert_same(harness.ledger(d), ref)
+    assert list(d.glob("final/*/episodes.csv"))
+
+
 @pytest.mark.slow
 def test_sigint_interrupts_and_resumes(tmp_path, short_ref):
     d, _ = harness.kill_case(harness.SHORT, tmp_path, "step:250:INT")

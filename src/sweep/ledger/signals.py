@@ -14,7 +14,10 @@ pre-timeout signal.
   run takes a resume checkpoint at the next rollout boundary (within one episode; in a
   population, every training member at its own), writes ``interrupted`` with
   ``requeued: true``, and only then calls submitit's handler, which requeues the job and
-  exits; the requeued job resumes from that checkpoint.
+  exits; the requeued job resumes from that checkpoint. A signal that comes after the last
+  rollout start is passed on once training is over and ``model.zip`` is written: the
+  requeued job runs the final evaluations only. One that comes during the final
+  evaluations is passed on at once (what is on disk of them is kept).
 """
 
 from __future__ import annotations
@@ -74,6 +77,22 @@ class Requeue:
         self.pending = None
         _ignore(signal.SIGTERM)
         handler(signum, frame)
+
+    def release(self, *sessions: Any) -> None:
+        """Training is over (``trained_out`` recorded): stop deferring. A signal that came
+        after the last rollout start is passed on now, once ``sessions`` have recorded the
+        requeue, if final evaluations remain: the requeued job runs them, where they
+        could otherwise run into the time limit. With none left the job is over and the
+        signal is dropped."""
+        self.deferring = False
+        if self.pending is None:
+            return
+        if not any(session.status.get("state") == "finals" for session in sessions):
+            self.pending = None  # nothing left for a requeued job: this one ends now
+            return
+        for session in sessions:
+            session.requeued()
+        self.fire()
 
 
 requeue = Requeue()

@@ -366,13 +366,14 @@ def _train(  # noqa: C901 (one lockstep loop)
             trainer.iterate()
             progress.update([sch.num_timesteps for sch in schedules])
     except BaseException as exc:
+        signals.requeue.deferring = False
         for p, session in enumerate(sessions):
             if p in active and not schedules[p].done:
                 session.stopped(exc)
         raise
     finally:
-        signals.requeue.deferring = False
         progress.close()
+    signals.requeue.release(*(sessions[p] for p in active))
     for p in active:
         _finals(sessions[p])
     log.info("population of %d done: %s", P, np.round(trainer.timing.update_s, 1))

@@ -44,9 +44,6 @@ class CheckpointEvalCallback(BaseCallback):
     def _on_training_start(self) -> None:
         signals.requeue.deferring = True
 
-    def _on_training_end(self) -> None:
-        signals.requeue.deferring = False
-
     def _on_step(self) -> bool:
         step = self.num_timesteps
         faults.hit("step", step)

@@ -21,6 +21,7 @@ from sweep.engines.sb3.callbacks import (
 )
 from sweep.engines.sb3.state import EpisodeStart, load_buffer, restore_state
 from sweep.engines.sb3.tensorboard import open_log
+from sweep.ledger import signals
 from sweep.ledger.session import RunSession, run_cell
 
 log = logging.getLogger("sweep.train")
@@ -68,7 +69,9 @@ def train(session: RunSession) -> None:
         model.save(buf)
         rate = (model.num_timesteps - start) / max(time.perf_counter() - t_start, 1e-9)
         session.trained_out(int(model.num_timesteps), buf.getvalue(), rate)
+        signals.requeue.release(session)  # deferring since training started (callbacks)
     except BaseException as exc:
+        signals.requeue.deferring = False
         tb.close()
         session.stopped(exc)
         raise
