@@ -13,13 +13,18 @@ from tests.conftest import ROOT
 from tests.faults import harness
 
 
-def test_pre_timeout_signal_checkpoints_then_requeues(tmp_path, short_ref):
-    env = {**os.environ, "PYTHONUNBUFFERED": "1", "SWEEP_FAULT": "step:150:USR2"}
-    args = [*harness.SHORT, f"runs_dir={tmp_path}"]
-    r = subprocess.run(
-        [sys.executable, "-m", "tests.faults.fake_submitit", *args],
+def under_submitit(args, runs, fault: str, engine: str = "sb3") -> subprocess.CompletedProcess:
+    """``sweep.launch args`` under the stand-in for submitit's handler, with ``fault``."""
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", "SWEEP_FAULT": fault}
+    argv = harness.engine_args([*args, f"runs_dir={runs}"], engine)
+    return subprocess.run(
+        [sys.executable, "-m", "tests.faults.fake_submitit", *argv],
         cwd=ROOT, env=env, capture_output=True, text=True, timeout=900,
     )  # fmt: skip
+
+
+def test_pre_timeout_signal_checkpoints_then_requeues(tmp_path, short_ref):
+    r = under_submitit(harness.SHORT, tmp_path, "step:150:USR2")
     assert r.returncode == 255, r.stderr[-2000:]  # submitit's sys.exit(-1)
     assert (tmp_path / "requeued").read_text() == "SIGUSR2"
     d = harness.folder(tmp_path)
@@ -42,12 +47,7 @@ def test_pre_timeout_signal_inside_torch_save_still_requeues(tmp_path, engine, r
     checkpoints at its next rollout start, then submitit's handler requeues and exits; the
     requeued launch resumes exactly."""
     ref = request.getfixturevalue("short_ref" if engine == "sb3" else "short_population_ref")
-    env = {**os.environ, "PYTHONUNBUFFERED": "1", "SWEEP_FAULT": "save:10:USR2"}
-    argv = harness.engine_args([*harness.SHORT, f"runs_dir={tmp_path}"], engine)
-    r = subprocess.run(
-        [sys.executable, "-m", "tests.faults.fake_submitit", *argv],
-        cwd=ROOT, env=env, capture_output=True, text=True, timeout=900,
-    )  # fmt: skip
+    r = under_submitit(harness.SHORT, tmp_path, "save:10:USR2", engine)
     assert r.returncode == 255, r.stderr[-3000:]  # submitit's sys.exit(-1), not a failure
     assert "RuntimeError" not in r.stderr, r.stderr[-3000:]
     assert (tmp_path / "requeued").read_text() == "SIGUSR2"
@@ -73,13 +73,8 @@ def test_pre_timeout_signal_after_the_last_rollout_start_requeues_before_the_fin
     uninterrupted run."""
     ref = request.getfixturevalue("short_ref" if engine == "sb3" else "short_population_ref")
     last_eval = len({(r["step"], r["eval_disturbance"]) for r in ref["evaluations"]})
-    env = {**os.environ, "PYTHONUNBUFFERED": "1", "SWEEP_FAULT": f"eval:{last_eval}:USR2"}
     args = (*harness.SHORT, "final_evals=[{disturbance: smooth, episodes: 2}]")
-    argv = harness.engine_args([*args, f"runs_dir={tmp_path}"], engine)
-    r = subprocess.run(
-        [sys.executable, "-m", "tests.faults.fake_submitit", *argv],
-        cwd=ROOT, env=env, capture_output=True, text=True, timeout=900,
-    )  # fmt: skip
+    r = under_submitit(args, tmp_path, f"eval:{last_eval}:USR2", engine)
     assert r.returncode == 255, r.stderr[-3000:]  # submitit's sys.exit(-1)
     assert (tmp_path / "requeued").read_text() == "SIGUSR2"
     d = harness.folder(tmp_path)
