@@ -1,0 +1,10 @@
+- experiment=viscous_curves
+- scale=quick
+- keep_replay_buffer=true
+- disturbance=two_pulses
+- env.kwargs.backend=torch
+- env.kwargs.dtype=float32
+- name=headline_200k
+- obs=no_wake
+- seed=2
+- total_steps=200000
