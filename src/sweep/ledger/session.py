@@ -191,8 +191,10 @@ class RunSession:
             log.info("%s: continue to total_steps=%d", self.label, self.cell.budget.total_steps)
             self.run.model.unlink(missing_ok=True)  # the old budget's model
             self.keep_finals()
+            # the old budget's phase ("finals") goes too: a stop before this launch's first
+            # status write must leave a run that trains on, never one that looks trained
             self.status = self.run.write_status(
-                state="running", total_steps=self.cell.budget.total_steps
+                state="running", phase="training", total_steps=self.cell.budget.total_steps
             )
         atomic_write_text(self.run.config, config_text(self.cell))
         if not self.run.command.exists():
