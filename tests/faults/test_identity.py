@@ -95,21 +95,23 @@ def test_an_extension_keeps_the_earlier_budgets_final_evaluations(tmp_path):
     assert json.loads((d / "final/smooth/meta.json").read_text())["checkpoint_step"] == 400
 
 
-def test_a_kill_right_after_an_extension_starts_still_trains_to_the_new_budget(tmp_path):
+@pytest.mark.parametrize("engine", harness.ENGINES)
+def test_a_kill_right_after_an_extension_starts_still_trains_to_the_new_budget(tmp_path, engine):
     """Killed between the extension's status write and its first checkpoint (here: half-way
     through writing config.yaml, the write after status.json), the relaunch trains to the
     new budget: the old budget's phase "finals" must not make it evaluate the shorter
     policy as the new budget's final."""
     finals = "final_evals=[{disturbance: smooth, episodes: 2, series: 0}]"
     keep = ["keep_replay_buffer=true", "keep_every=100", finals]
-    first = harness.launch(TINY, tmp_path, more=["total_steps=300", *keep])
+    first = harness.launch(TINY, tmp_path, engine=engine, more=["total_steps=300", *keep])
     assert first.returncode == 0, first.stderr[-2000:]
     d = harness.folder(tmp_path)
-    killed = harness.launch(TINY, tmp_path, fault="write:2", more=["total_steps=400", *keep])
+    more = ["total_steps=400", *keep]
+    killed = harness.launch(TINY, tmp_path, fault="write:2", engine=engine, more=more)
     assert killed.returncode != 0
     status, _ = _state(d)
     assert status["total_steps"] == 400 and status.get("phase") != "finals", status
-    again = harness.launch(TINY, tmp_path, more=["total_steps=400", *keep])
+    again = harness.launch(TINY, tmp_path, engine=engine, more=more)
     assert again.returncode == 0, again.stderr[-2000:]
     status, config = _state(d)
     assert status["state"] == "done" and status["steps"] == 400 and "total_steps: 400" in config
